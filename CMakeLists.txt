@@ -13,6 +13,8 @@ option(HALLUCINATE_BUILD_TOOLS "Build the tools (simulator, CLI, converters)" ${
 option(HALLUCINATE_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
 # The library: headers only.
 add_library(hallucinate INTERFACE)
@@ -23,8 +25,6 @@ target_include_directories(hallucinate INTERFACE
 target_compile_features(hallucinate INTERFACE cxx_std_17)
 target_link_libraries(hallucinate INTERFACE Eigen3::Eigen)
 
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
 install(TARGETS hallucinate EXPORT hallucinateTargets)
 install(DIRECTORY include/hallucinate DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT hallucinateTargets NAMESPACE hallucinate::

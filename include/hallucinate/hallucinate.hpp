@@ -1,0 +1,8 @@
+// Everything of the embedded core: the network type, its loader, and Eigen scan support.
+#pragma once
+
+#include "eigen.hpp"
+#include "io/load.hpp"
+#include "network.hpp"
+#include "spec.hpp"
+#include "status.hpp"

@@ -1,0 +1,132 @@
+// The model settings a weights file's __metadata__ may carry, parsed and checked against a Spec.
+// Keys (all optional, values are strings): beams, channels ("16,32,64,128"), kernel, stride,
+// encoder_padding, decoder_padding, output_padding (lists, one per layer), skip ("add" | "none"),
+// gamma ("2", "1/2", "0.5"), max_range (metres), bn_eps. Other keys (provenance, ...) are free-form.
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <string_view>
+
+#include "../spec.hpp"
+#include "../status.hpp"
+#include "safetensors.hpp"
+
+namespace hallucinate::io {
+
+namespace detail {
+inline bool parse_int_list(std::string_view text, int* out, int capacity, int& count) noexcept {
+  count = 0;
+  std::size_t pos = 0;
+  while (true) {
+    while (pos < text.size() && (text[pos] == ' ' || text[pos] == '[')) ++pos;
+    int v = 0;
+    const auto r = std::from_chars(text.data() + pos, text.data() + text.size(), v);
+    if (r.ec != std::errc() || count == capacity) return false;
+    out[count++] = v;
+    pos = static_cast<std::size_t>(r.ptr - text.data());
+    while (pos < text.size() && (text[pos] == ' ' || text[pos] == ']')) ++pos;
+    if (pos == text.size()) return true;
+    if (text[pos] != ',') return false;
+    ++pos;
+  }
+}
+inline bool parse_number(std::string_view text, double& v) noexcept {
+  while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
+  while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  return r.ec == std::errc() && r.ptr == text.data() + text.size() && std::isfinite(v);
+}
+// "2", "0.5", "1/2"
+inline bool parse_ratio(std::string_view text, double& v) noexcept {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string_view::npos) return parse_number(text, v);
+  double n = 0, d = 0;
+  if (!parse_number(text.substr(0, slash), n) || !parse_number(text.substr(slash + 1), d) || d == 0) return false;
+  v = n / d;
+  return true;
+}
+}  // namespace detail
+
+// Settings that are not part of the type: read from the file, with PyTorch's and the paper's defaults.
+struct RuntimeSettings {
+  double max_range = 30.0;
+  double bn_eps = 1e-5;
+};
+
+template <class S>
+Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) noexcept {
+  char value[256];
+  std::size_t length = 0;
+  auto get = [&](const char* key) { return file.metadata(key, value, sizeof value, length); };
+  auto text = [&]() { return std::string_view(value, length); };
+
+  auto check_int = [&](const char* key, int expected) -> Status {
+    if (!get(key)) return Status::success();
+    int v[1], n = 0;
+    if (!detail::parse_int_list(text(), v, 1, n) || n != 1)
+      return Status::error(StatusCode::bad_metadata, "metadata '%s' = '%s' is not an integer", key, value);
+    if (v[0] != expected)
+      return Status::error(StatusCode::metadata_mismatch, "metadata '%s' is %d but this network's spec has %d", key,
+                           v[0], expected);
+    return Status::success();
+  };
+  // One value per layer, from the spec's accessor over layers [first, first + S::depth).
+  auto check_list = [&](const char* key, auto spec_value) -> Status {
+    if (!get(key)) return Status::success();
+    int v[64], n = 0;
+    if (!detail::parse_int_list(text(), v, 64, n))
+      return Status::error(StatusCode::bad_metadata, "metadata '%s' = '%s' is not a list of integers", key, value);
+    bool same = n == S::depth;
+    for (int i = 0; same && i < n; ++i) same = v[i] == spec_value(i);
+    if (!same) {
+      char expected[160];
+      std::size_t at = 0;
+      for (int i = 0; i < S::depth && at + 12 < sizeof expected; ++i)
+        at += static_cast<std::size_t>(std::snprintf(expected + at, sizeof expected - at, i ? ",%d" : "%d", spec_value(i)));
+      return Status::error(StatusCode::metadata_mismatch, "metadata '%s' is '%s' but this network's spec has '%s'",
+                           key, value, expected);
+    }
+    return Status::success();
+  };
+
+  Status s;
+  if (!(s = check_int("beams", S::beams))) return s;
+  if (!(s = check_int("kernel", S::kernel))) return s;
+  if (!(s = check_int("stride", S::stride))) return s;
+  if (!(s = check_list("channels", [](int i) { return S::out_channels(i); }))) return s;
+  if (!(s = check_list("encoder_padding", [](int i) { return S::padding(i); }))) return s;
+  if (!(s = check_list("decoder_padding", [](int i) { return S::padding(S::depth + i); }))) return s;
+  if (!(s = check_list("output_padding", [](int i) { return S::output_padding(S::depth + i); }))) return s;
+
+  if (get("skip")) {
+    const bool add = text() == "add", none = text() == "none";
+    if (!add && !none)
+      return Status::error(StatusCode::bad_metadata, "metadata 'skip' = '%s'; expected 'add' or 'none'", value);
+    if (add != (S::skip == Skip::add))
+      return Status::error(StatusCode::metadata_mismatch, "metadata 'skip' is '%s' but this network's spec has '%s'",
+                           value, S::skip == Skip::add ? "add" : "none");
+  }
+  if (get("gamma")) {
+    double g = 0;
+    if (!detail::parse_ratio(text(), g) || !(g > 0))
+      return Status::error(StatusCode::bad_metadata, "metadata 'gamma' = '%s' is not a positive number", value);
+    const double expected = static_cast<double>(S::gamma::num) / static_cast<double>(S::gamma::den);
+    if (std::fabs(g - expected) > 1e-9 * expected)
+      return Status::error(StatusCode::metadata_mismatch, "metadata 'gamma' is '%s' but this network's spec has %lld/%lld",
+                           value, static_cast<long long>(S::gamma::num), static_cast<long long>(S::gamma::den));
+  }
+  if (get("max_range")) {
+    if (!detail::parse_number(text(), settings.max_range) || !(settings.max_range > 0))
+      return Status::error(StatusCode::bad_metadata, "metadata 'max_range' = '%s' is not a positive number of metres", value);
+  }
+  if (get("bn_eps")) {
+    if (!detail::parse_number(text(), settings.bn_eps) || !(settings.bn_eps > 0))
+      return Status::error(StatusCode::bad_metadata, "metadata 'bn_eps' = '%s' is not a positive number", value);
+  }
+  return Status::success();
+}
+
+}  // namespace hallucinate::io

@@ -1,0 +1,165 @@
+// Network<Spec>: the read-only, loaded weights; Network<Spec>::Workspace: one caller's scratch memory.
+// infer() and hallucinate() are noexcept, allocation-free, and run the same instructions for any input.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+
+#include "gamma.hpp"
+#include "layers/activation.hpp"
+#include "layers/conv1d.hpp"
+#include "layers/conv_transpose1d.hpp"
+#include "scan_traits.hpp"
+#include "spec.hpp"
+
+namespace hallucinate {
+
+namespace detail {
+template <class S, int l>
+struct layer_of {
+  using T = typename S::scalar;
+  using type = std::conditional_t<
+      (l < S::depth),
+      Conv1dLayer<T, S::in_channels(l), S::out_channels(l), S::kernel, S::stride, S::padding(l), S::length_in(l)>,
+      ConvTranspose1dLayer<T, S::in_channels(l), S::out_channels(l), S::kernel, S::stride, S::padding(l),
+                           S::output_padding(l), S::length_in(l)>>;
+};
+// Activation l is the input of layer l (activation 0 is the scan itself), sized for its reader.
+template <class S, int l>
+struct activation_of {
+  using reader = typename layer_of<S, l>::type;
+  using type = Activation<typename S::scalar, reader::length_in, reader::in_channels, reader::margin_left,
+                          reader::margin_right>;
+};
+template <class S, class Seq>
+struct tuples;
+template <class S, int... l>
+struct tuples<S, std::integer_sequence<int, l...>> {
+  using layers = std::tuple<typename layer_of<S, l>::type...>;
+  using activations = std::tuple<typename activation_of<S, l>::type...>;
+};
+}  // namespace detail
+
+template <class S>
+class Network {
+  static_assert(spec_is_valid<S>(), "hallucinate: invalid network spec");
+  using tuples = detail::tuples<S, std::make_integer_sequence<int, S::layers>>;
+
+ public:
+  using spec = S;
+  using scalar = typename S::scalar;
+  static constexpr int beams = S::beams;
+  static constexpr int layer_count = S::layers;
+  using Scan = std::array<scalar, static_cast<std::size_t>(beams)>;
+  template <int l>
+  using layer_type = typename detail::layer_of<S, l>::type;
+
+  // One per thread (or per concurrent caller); holds every intermediate activation.
+  class Workspace {
+    friend class Network;
+    typename tuples::activations activations_{};
+  };
+
+  // Scaled interface, the network's own: beams in [0, 1] (range / max_range) in, [0, 1] out.
+  // Inputs are first made safe: NaN -> 1 (no return, the authors' convention), values above 1 -> 1,
+  // negative and denormal values -> 0. For in-range input this is exactly the PyTorch model.
+  template <class In, class Out>
+  void infer(const In& scaled_in, Out& scaled_out, Workspace& ws) const noexcept {
+    check_scans<In, Out>();
+    run(scaled_in.data(), scalar(1), scaled_out.data(), scalar(1), ws);
+  }
+  // The same on raw pointers to beams values each, for run-time buffers already checked by the caller.
+  void infer(const scalar* scaled_in, scalar* scaled_out, Workspace& ws) const noexcept {
+    run(scaled_in, scalar(1), scaled_out, scalar(1), ws);
+  }
+
+  // Metres in, metres out: ranges are divided by max_range() on the way in and multiplied on the way out.
+  template <class In, class Out>
+  void hallucinate(const In& ranges, Out& hallucinated, Workspace& ws) const noexcept {
+    check_scans<In, Out>();
+    run(ranges.data(), scalar(1) / max_range_, hallucinated.data(), max_range_, ws);
+  }
+  void hallucinate(const scalar* ranges, scalar* hallucinated, Workspace& ws) const noexcept {
+    run(ranges, scalar(1) / max_range_, hallucinated, max_range_, ws);
+  }
+
+  // The range s that scales metres to [0, 1] (30 m for the paper's S300 lasers).
+  scalar max_range() const noexcept { return max_range_; }
+  // False until a loader has filled this network; an unloaded network outputs zeros.
+  bool loaded() const noexcept { return loaded_; }
+
+  // For loaders and the trainer: the folded layers.
+  template <int l>
+  layer_type<l>& layer() noexcept { return std::get<l>(layers_); }
+  template <int l>
+  const layer_type<l>& layer() const noexcept { return std::get<l>(layers_); }
+  void set_max_range(scalar s) noexcept { max_range_ = s; }
+  void set_loaded(bool loaded) noexcept { loaded_ = loaded; }
+
+ private:
+  template <class In, class Out>
+  static constexpr void check_scans() noexcept {
+    static_assert(scan_traits<In>::is_scan && scan_traits<Out>::is_scan,
+                  "hallucinate: scans are std::array<scalar, N> or (with hallucinate/eigen.hpp) fixed-size "
+                  "Eigen vectors");
+    static_assert(spec_check::scan_length_must_equal_network_beams<scan_traits<In>::beams, beams>::ok, "");
+    static_assert(spec_check::scan_length_must_equal_network_beams<scan_traits<Out>::beams, beams>::ok, "");
+    static_assert(std::is_same<typename scan_traits<In>::scalar, scalar>::value &&
+                      std::is_same<typename scan_traits<Out>::scalar, scalar>::value,
+                  "hallucinate: the scan's scalar type differs from the network's");
+  }
+
+  void run(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws) const noexcept {
+    auto& first = std::get<0>(ws.activations_);
+    constexpr scalar smallest_normal = std::numeric_limits<scalar>::min();
+    for (int t = 0; t < beams; ++t) {
+      scalar v = in[t] * in_scale;
+      v = (v == v) ? v : scalar(1);              // NaN: no return
+      v = v < scalar(1) ? v : scalar(1);         // +inf and beyond max range
+      v = v >= smallest_normal ? v : scalar(0);  // negative, -inf, denormal
+      first.row(t)[0] = v;
+    }
+    run_layer<0>(ws, out, out_scale);
+  }
+
+  template <int l>
+  void run_layer(Workspace& ws, scalar* out, scalar out_scale) const noexcept {
+    const auto& layer = std::get<l>(layers_);
+    const scalar* x = std::get<l>(ws.activations_).row(0);
+    constexpr int channels = layer_type<l>::out_channels;
+    if constexpr (l == S::layers - 1) {
+      static_assert(channels == 1, "hallucinate: the last layer must have one channel");
+      layer.forward(x, [&](int t, const scalar* acc) {
+        scalar v = acc[0] > scalar(0) ? acc[0] : scalar(0);  // ReLU; NaN -> 0
+        v = v < scalar(1) ? v : scalar(1);                     // clamp(max = 1)
+        out[t] = out_scale * gamma_power<typename S::gamma>(v);
+      });
+    } else {
+      auto& y = std::get<l + 1>(ws.activations_);
+      if constexpr (S::skip_source(l) >= 0) {
+        const auto& skip = std::get<S::skip_source(l) + 1>(ws.activations_);
+        layer.forward(x, [&](int t, const scalar* acc) {
+          scalar* row = y.row(t);
+          const scalar* add = skip.row(t);
+          for (int o = 0; o < channels; ++o) row[o] = (acc[o] > scalar(0) ? acc[o] : scalar(0)) + add[o];
+        });
+      } else {
+        layer.forward(x, [&](int t, const scalar* acc) {
+          scalar* row = y.row(t);
+          for (int o = 0; o < channels; ++o) row[o] = acc[o] > scalar(0) ? acc[o] : scalar(0);
+        });
+      }
+      run_layer<l + 1>(ws, out, out_scale);
+    }
+  }
+
+  typename tuples::layers layers_{};
+  scalar max_range_ = scalar(30);
+  bool loaded_ = false;
+};
+
+}  // namespace hallucinate

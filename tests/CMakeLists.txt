@@ -1,0 +1,39 @@
+find_package(doctest REQUIRED)
+
+# Debian's python3-torch lives under /usr/bin/python3, not a pyenv python3 that may come first on PATH.
+set(HALLUCINATE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with torch and numpy, for goldens")
+set(HALLUCINATE_GOLDEN_DIR ${CMAKE_BINARY_DIR}/golden)
+
+# Goldens are made by PyTorch at build time from a committed script; none is committed.
+file(GLOB _hl_ref_sources ${PROJECT_SOURCE_DIR}/python/hallucinate_ref/*.py)
+add_custom_command(
+  OUTPUT ${HALLUCINATE_GOLDEN_DIR}/stamp
+  COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/make_goldens.py --out ${HALLUCINATE_GOLDEN_DIR}
+  COMMAND ${CMAKE_COMMAND} -E touch ${HALLUCINATE_GOLDEN_DIR}/stamp
+  DEPENDS ${PROJECT_SOURCE_DIR}/python/make_goldens.py ${_hl_ref_sources}
+  COMMENT "PyTorch: writing parity goldens")
+add_custom_target(hallucinate_goldens ALL DEPENDS ${HALLUCINATE_GOLDEN_DIR}/stamp)
+
+add_library(hallucinate_test_main OBJECT core/main.cpp)
+target_link_libraries(hallucinate_test_main PUBLIC doctest::doctest)
+
+# hallucinate_test(name sources...): one doctest executable, one ctest entry.
+function(hallucinate_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:hallucinate_test_main>)
+  target_link_libraries(${name} PRIVATE hallucinate::hallucinate hallucinate_warnings doctest::doctest)
+  target_compile_definitions(${name} PRIVATE HALLUCINATE_GOLDEN_DIR="${HALLUCINATE_GOLDEN_DIR}"
+                                             HALLUCINATE_SHARED_DIR="${HALLUCINATE_SHARED_DIR}")
+  add_dependencies(${name} hallucinate_goldens)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+hallucinate_test(parity_test core/parity_test.cpp)
+hallucinate_test(loader_test core/loader_test.cpp)
+hallucinate_test(spec_test core/spec_test.cpp)
+
+# No heap allocation in infer: a counting operator new, and Eigen's own guard.
+hallucinate_test(no_allocation_test core/no_allocation_test.cpp)
+target_compile_definitions(no_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+
+include(compile_fail.cmake)
+include(package.cmake)

@@ -1,0 +1,263 @@
+// Every way a weights file can be wrong gives a status with a one-line message, and leaves the
+// network as it was.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <hallucinate/hallucinate.hpp>
+
+#include "../support/files.hpp"
+
+using namespace hallucinate;
+using Bytes = std::vector<unsigned char>;
+using Net = Network<DefaultSpec>;
+
+namespace {
+
+Bytes good_file() { return test::read_file(test::golden("authors_add_g2.safetensors")); }
+
+std::string header_of(const Bytes& b) {
+  std::uint64_t n = 0;
+  for (int i = 7; i >= 0; --i) n = (n << 8) | b[static_cast<std::size_t>(i)];
+  return std::string(reinterpret_cast<const char*>(b.data() + 8), static_cast<std::size_t>(n));
+}
+
+// The same file with a new JSON header (the data section kept as it is).
+Bytes with_header(const Bytes& b, const std::string& header) {
+  const std::size_t old_length = header_of(b).size();
+  Bytes out;
+  out.reserve(8 + header.size() + b.size());
+  const std::uint64_t n = header.size();
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(n >> (8 * i)));
+  for (char c : header) out.push_back(static_cast<unsigned char>(c));
+  out.insert(out.end(), b.begin() + static_cast<long>(8 + old_length), b.end());
+  return out;
+}
+
+std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const std::size_t at = s.find(from);
+  REQUIRE_MESSAGE(at != std::string::npos, "golden header lacks " << from);
+  return s.replace(at, from.size(), to);
+}
+
+// The text of one tensor's entry, "name":{...}.
+std::string entry(const std::string& header, const std::string& name) {
+  const std::size_t at = header.find("\"" + name + "\":{");
+  REQUIRE(at != std::string::npos);
+  return header.substr(at, header.find('}', at) - at + 1);
+}
+
+// Overwrites element `index` of a float32 tensor in the data section.
+Bytes with_value(Bytes b, const char* tensor, std::size_t index, float value) {
+  io::SafetensorsView file;
+  REQUIRE(file.open(b.data(), b.size()).ok());
+  io::TensorInfo t;
+  REQUIRE(file.find(tensor, t));
+  REQUIRE(t.dtype == io::DType::F32);
+  const std::size_t at = static_cast<std::size_t>(t.data - b.data()) + 4 * index;
+  std::uint32_t bits;
+  std::memcpy(&bits, &value, 4);
+  for (int i = 0; i < 4; ++i) b[at + static_cast<std::size_t>(i)] = static_cast<unsigned char>(bits >> (8 * i));
+  return b;
+}
+
+template <class S = DefaultSpec>
+Status load(const Bytes& b) {
+  auto net = std::make_unique<Network<S>>();
+  return io::load_safetensors(b.data(), b.size(), *net);
+}
+
+void expect(const Status& s, StatusCode code, std::initializer_list<const char*> words) {
+  CHECK_FALSE(s.ok());
+  CHECK(s.code() == code);
+  const std::string m = s.message();
+  CHECK(m.find('\n') == std::string::npos);
+  CHECK(m.size() < Status::capacity);
+  for (const char* w : words) CHECK_MESSAGE(m.find(w) != std::string::npos, "message '" << m << "' lacks '" << std::string(w) << "'");
+}
+
+}  // namespace
+
+TEST_CASE("the good golden file loads") {
+  const Status s = load(good_file());
+  CHECK_MESSAGE(s.ok(), s.message());
+}
+
+TEST_CASE("missing and unreadable files") {
+  auto net = std::make_unique<Net>();
+  expect(io::load_safetensors_file("/nonexistent/dir/model.safetensors", *net), StatusCode::file_error,
+         {"/nonexistent/dir/model.safetensors", "No such file"});
+  expect(io::load_safetensors_file("/", *net), StatusCode::file_error, {"'/'"});
+  expect(io::load_safetensors(nullptr, 10, *net), StatusCode::bad_argument, {"null"});
+  CHECK_FALSE(net->loaded());
+}
+
+TEST_CASE("truncated files and a header length past the end") {
+  const Bytes b = good_file();
+  expect(load(Bytes(b.begin(), b.begin() + 5)), StatusCode::truncated, {"5 bytes"});
+  const std::size_t header_end = 8 + header_of(b).size();
+  expect(load(Bytes(b.begin(), b.begin() + static_cast<long>(header_end - 1))), StatusCode::truncated, {"header length"});
+  expect(load(Bytes(b.begin(), b.end() - 1)), StatusCode::truncated, {"run past", "truncated"});
+  expect(load(Bytes(b.begin(), b.begin() + static_cast<long>(header_end + 100))), StatusCode::truncated, {"run past"});
+  Bytes huge = b;
+  for (int i = 0; i < 8; ++i) huge[static_cast<std::size_t>(i)] = 0xFF;
+  expect(load(huge), StatusCode::truncated, {"header length 18446744073709551615"});
+}
+
+TEST_CASE("malformed JSON headers") {
+  const Bytes b = good_file();
+  const std::string h = header_of(b);
+  expect(load(with_header(b, "[" + h.substr(1))), StatusCode::bad_header, {"'{'"});
+  expect(load(with_header(b, h.substr(0, h.size() / 2))), StatusCode::bad_header, {"malformed", "byte"});
+  expect(load(with_header(b, replace_once(h, "\"dtype\":", "\"dtype\""))), StatusCode::bad_header, {"':'"});
+  expect(load(with_header(b, replace_once(h, "\"shape\":[", "\"shape\":[-"))), StatusCode::bad_header, {"integer"});
+  expect(load(with_header(b, h + "}")), StatusCode::bad_header, {"after the closing"});
+  expect(load(with_header(b, std::string(200, '[') + h)), StatusCode::bad_header, {"'{'"});
+  std::string deep = "{\"__x\":{\"dtype\":\"F32\",\"shape\":[0],\"data_offsets\":[0,0],\"k\":" + std::string(500, '[');
+  expect(load(with_header(b, deep)), StatusCode::bad_header, {"too deep"});
+}
+
+TEST_CASE("unknown and non-float dtypes") {
+  const Bytes b = good_file();
+  const std::string h = header_of(b);
+  const std::string e = entry(h, "convs.0.bias");
+  expect(load(with_header(b, replace_once(h, e, replace_once(e, "F32", "F99")))), StatusCode::unsupported_dtype,
+         {"convs.0.bias", "F99"});
+  expect(load(with_header(b, replace_once(h, e, replace_once(e, "F32", "I32")))), StatusCode::unsupported_dtype,
+         {"convs.0.bias", "I32"});
+}
+
+TEST_CASE("missing, unexpected and duplicated tensors") {
+  const Bytes b = good_file();
+  const std::string h = header_of(b);
+  const std::string var = entry(h, "bns.3.running_var");
+  expect(load(with_header(b, replace_once(h, var + ",", ""))), StatusCode::missing_tensor, {"bns.3.running_var", "missing"});
+  expect(load(with_header(b, replace_once(h, "bns.3.running_var", "bns.3.running_vax"))), StatusCode::unexpected_tensor,
+         {"bns.3.running_vax"});
+  expect(load(with_header(b, replace_once(h, "convs.7.bias", "convs.8.bias"))), StatusCode::unexpected_tensor,
+         {"convs.8.bias", "8 layers"});
+  expect(load(with_header(b, replace_once(h, var, var + "," + var))), StatusCode::duplicate_tensor,
+         {"bns.3.running_var", "twice"});
+  // num_batches_tracked is optional and ignored.
+  const std::string count = entry(h, "bns.0.num_batches_tracked");
+  const Status s = load(with_header(b, replace_once(h, count + ",", "")));
+  CHECK_MESSAGE(s.ok(), s.message());
+}
+
+TEST_CASE("a wrong shape names the tensor and both shapes") {
+  const Bytes b = good_file();
+  const std::string h = header_of(b);
+  expect(load(with_header(b, replace_once(h, "\"shape\":[16,1,5]", "\"shape\":[16,5,1]"))), StatusCode::shape_mismatch,
+         {"convs.0.weight", "[16, 5, 1]", "[16, 1, 5]"});
+  // A model of other channel widths does not fit: its first tensor with another shape is named.
+  const std::string e = entry(h, "convs.3.weight");
+  expect(load(with_header(b, replace_once(h, e, replace_once(e, "[128,64,5]", "[64,128,5]")))), StatusCode::shape_mismatch,
+         {"convs.3.weight", "[64, 128, 5]", "[128, 64, 5]"});
+}
+
+TEST_CASE("overlapping and out-of-range offsets") {
+  const Bytes b = good_file();
+  const std::string h = header_of(b);
+  io::SafetensorsView file;
+  REQUIRE(file.open(b.data(), b.size()).ok());
+  io::TensorInfo bias, weight;
+  REQUIRE(file.find("bns.0.bias", bias));
+  REQUIRE(file.find("bns.0.weight", weight));
+  auto offsets = [](const io::TensorInfo& t) {
+    return "[" + std::to_string(t.begin) + "," + std::to_string(t.end) + "]";
+  };
+  const std::string e = entry(h, "bns.0.bias");
+  expect(load(with_header(b, replace_once(h, e, replace_once(e, offsets(bias), offsets(weight))))), StatusCode::bad_offsets,
+         {"overlap"});
+  const std::size_t data = b.size() - 8 - h.size();
+  const std::string past = "[" + std::to_string(data) + "," + std::to_string(data + 64) + "]";
+  expect(load(with_header(b, replace_once(h, e, replace_once(e, offsets(bias), past)))), StatusCode::truncated,
+         {"bns.0.bias", "run past"});
+  const std::string reversed = "[" + std::to_string(bias.end) + "," + std::to_string(bias.begin) + "]";
+  expect(load(with_header(b, replace_once(h, e, replace_once(e, offsets(bias), reversed)))), StatusCode::bad_offsets,
+         {"bns.0.bias"});
+  const std::string short_range = "[" + std::to_string(bias.begin) + "," + std::to_string(bias.end - 4) + "]";
+  expect(load(with_header(b, replace_once(h, e, replace_once(e, offsets(bias), short_range)))), StatusCode::bad_offsets,
+         {"bns.0.bias", "64 bytes"});
+}
+
+TEST_CASE("non-finite weights and negative variances") {
+  const Bytes b = good_file();
+  expect(load(with_value(b, "convs.2.weight", 17, std::numeric_limits<float>::quiet_NaN())), StatusCode::bad_value,
+         {"convs.2.weight", "element 17", "NaN"});
+  expect(load(with_value(b, "bns.5.bias", 3, std::numeric_limits<float>::infinity())), StatusCode::bad_value,
+         {"bns.5.bias", "infinite"});
+  expect(load(with_value(b, "bns.1.running_var", 0, -0.25f)), StatusCode::bad_value, {"bns.1.running_var", "negative"});
+}
+
+TEST_CASE("metadata that contradicts the spec, and unparsable metadata") {
+  const Bytes b = good_file();
+  const std::string h = header_of(b);
+  expect(load<PaperSpec<>>(b), StatusCode::metadata_mismatch, {"beams", "126", "128"});
+  expect(load<AuthorsSpec<Skip::none>>(b), StatusCode::metadata_mismatch, {"skip", "add", "none"});
+  expect(load<AuthorsSpec<Skip::add, std::ratio<1, 2>>>(b), StatusCode::metadata_mismatch, {"gamma", "1/2"});
+  expect(load(with_header(b, replace_once(h, "\"gamma\":\"2\"", "\"gamma\":\"two\""))), StatusCode::bad_metadata,
+         {"gamma", "two"});
+  expect(load(with_header(b, replace_once(h, "\"encoder_padding\":\"3,2,2,2\"", "\"encoder_padding\":\"2,2,2,2\""))),
+         StatusCode::metadata_mismatch, {"encoder_padding", "2,2,2,2", "3,2,2,2"});
+  expect(load(with_header(b, replace_once(h, "\"max_range\":\"30.0\"", "\"max_range\":\"-1\""))), StatusCode::bad_metadata,
+         {"max_range"});
+  expect(load(with_header(b, replace_once(h, "\"bn_eps\":\"1e-05\"", "\"bn_eps\":\"0\""))), StatusCode::bad_metadata,
+         {"bn_eps"});
+  expect(load(with_header(b, replace_once(h, "\"skip\":\"add\"", "\"skip\":7"))), StatusCode::bad_header,
+         {"skip", "not a string"});
+}
+
+TEST_CASE("metadata sets max_range and the BatchNorm eps") {
+  const Bytes b = good_file();
+  const std::string h = header_of(b);
+  auto net = std::make_unique<Net>();
+  REQUIRE(io::load_safetensors(b.data(), b.size(), *net).ok());
+  auto wide = std::make_unique<Net>();
+  const Bytes b2 = with_header(b, replace_once(h, "\"max_range\":\"30.0\"", "\"max_range\":\"29.5\""));
+  REQUIRE(io::load_safetensors(b2.data(), b2.size(), *wide).ok());
+  CHECK(wide->max_range() == doctest::Approx(29.5));
+  // A different eps changes the folded weights, so the outputs differ.
+  auto eps = std::make_unique<Net>();
+  const Bytes b3 = with_header(b, replace_once(h, "\"bn_eps\":\"1e-05\"", "\"bn_eps\":\"0.5\""));
+  REQUIRE(io::load_safetensors(b3.data(), b3.size(), *eps).ok());
+  auto ws = std::make_unique<Net::Workspace>();
+  Net::Scan in{}, a{}, c{};
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = 0.2f + 0.005f * static_cast<float>(i);
+  net->infer(in, a, *ws);
+  eps->infer(in, c, *ws);
+  CHECK(a != c);
+}
+
+TEST_CASE("a failed load leaves the network exactly as it was") {
+  const Bytes b = good_file();
+  auto net = std::make_unique<Net>();
+  REQUIRE(io::load_safetensors(b.data(), b.size(), *net).ok());
+  auto ws = std::make_unique<Net::Workspace>();
+  Net::Scan in{}, before{}, after{};
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = 0.5f + 0.4f * std::sin(0.1f * static_cast<float>(i));
+  net->infer(in, before, *ws);
+  // The last layer's variance is bad: everything before it would already have been folded.
+  const Bytes bad = with_value(b, "bns.7.running_var", 0, -1.0f);
+  CHECK_FALSE(io::load_safetensors(bad.data(), bad.size(), *net).ok());
+  const Bytes other = test::read_file(test::golden("authors_add_g4.safetensors"));
+  CHECK_FALSE(io::load_safetensors(other.data(), other.size(), *net).ok());  // gamma 4 metadata
+  net->infer(in, after, *ws);
+  CHECK(before == after);
+  CHECK(net->loaded());
+}
+
+TEST_CASE("things that are not safetensors files") {
+  const std::string text = "this is a text file, not weights\n";
+  const Bytes t(text.begin(), text.end());
+  const Status s = load(t);
+  CHECK_FALSE(s.ok());
+  CHECK((s.code() == StatusCode::truncated || s.code() == StatusCode::bad_header));
+  expect(load(Bytes{}), StatusCode::truncated, {"0 bytes"});
+}

@@ -1,0 +1,314 @@
+// Object families: each builder adds one object's parts to a scene at a given pose and size.
+// Sizes are plain structs so tests and demo scenes can place objects of known geometry;
+// random_*() draw the sizes used by the domain-randomised generator.
+//
+// Local frames: x along the object's length, y across it; objects that stand against a wall
+// (desk, shelf, sofa, chair backs) have their back at local -y and face +y.
+#pragma once
+
+#include <string>
+
+#include "hallucinate_sim/rng.hpp"
+#include "hallucinate_sim/scene.hpp"
+
+namespace hallucinate::sim {
+
+inline Vec2 local_to_world(Pose2D p, Vec2 local) { return Vec2{p.x, p.y} + rotate(local, p.yaw); }
+
+inline void add_box(Scene& s, Pose2D p, Vec2 local_centre, double hx, double hy, double z0, double z1,
+                    Material m = Material::solid) {
+  s.add(Footprint::box(local_to_world(p, local_centre), p.yaw, hx, hy), z0, z1, m);
+}
+inline void add_post(Scene& s, Pose2D p, Vec2 local_centre, double r, double z0, double z1) {
+  s.add(Footprint::circle(local_to_world(p, local_centre), r), z0, z1);
+}
+
+// ---------------------------------------------------------------- building
+// A straight wall from a to b; it overruns its ends by half its thickness so corners close.
+inline void add_wall(Scene& s, Vec2 a, Vec2 b, double thickness, double height,
+                     Material m = Material::solid) {
+  const Vec2 d = b - a;
+  const double len = norm(d);
+  if (len <= 1e-9) return;
+  const double yaw = std::atan2(d.y, d.x);
+  s.add(Footprint::box(0.5 * (a + b), yaw, 0.5 * len + 0.5 * thickness, 0.5 * thickness), 0, height, m);
+}
+
+// A glass partition; mullion_spacing > 0 adds solid posts at the ends and every spacing metres.
+inline void add_glass_wall(Scene& s, Vec2 a, Vec2 b, double thickness, double height, double mullion_spacing) {
+  s.begin_object(Family::glass_wall, mullion_spacing > 0 ? "mullions" : "frameless",
+                 {0.5 * (a.x + b.x), 0.5 * (a.y + b.y), std::atan2(b.y - a.y, b.x - a.x)});
+  add_wall(s, a, b, 0.6 * thickness, height, Material::glass);
+  if (mullion_spacing <= 0) return;
+  const double len = norm(b - a);
+  const Vec2 u = (1.0 / len) * (b - a);
+  const double yaw = std::atan2(u.y, u.x);
+  const int gaps = std::max(1, static_cast<int>(std::round(len / mullion_spacing)));
+  for (int k = 0; k <= gaps; ++k) {
+    const Vec2 c = a + (len * k / gaps) * u;
+    s.add(Footprint::box(c, yaw, 0.03, 0.5 * thickness), 0, height);
+  }
+}
+
+// A wall section with a window: solid below the sill, glass pane, solid lintel above.
+inline void add_window_wall(Scene& s, Vec2 a, Vec2 b, double thickness, double height, double sill,
+                            double top) {
+  s.begin_object(Family::window, "sill", {0.5 * (a.x + b.x), 0.5 * (a.y + b.y), std::atan2(b.y - a.y, b.x - a.x)});
+  const Vec2 d = b - a;
+  const double len = norm(d), yaw = std::atan2(d.y, d.x);
+  const Vec2 c = 0.5 * (a + b);
+  s.add(Footprint::box(c, yaw, 0.5 * len, 0.5 * thickness), 0, sill);
+  s.add(Footprint::box(c, yaw, 0.5 * len, 0.15 * thickness), sill, top, Material::glass);
+  s.add(Footprint::box(c, yaw, 0.5 * len, 0.5 * thickness), top, height);
+}
+
+enum class DoorLeaf { solid, glass_panel, full_glass };
+inline const char* to_string(DoorLeaf t) {
+  return t == DoorLeaf::solid ? "solid" : t == DoorLeaf::glass_panel ? "glass_panel" : "full_glass";
+}
+
+// A door leaf hinged at `hinge`, closing along direction `wall_yaw` over `width`; open_angle 0 is
+// closed, positive swings counter-clockwise. glass_panel: solid below 1 m, glass above (the
+// laser sees it); full_glass: glass leaf in thin solid stiles (the laser sees only the stiles).
+inline void add_door(Scene& s, Vec2 hinge, double wall_yaw, double width, double open_angle, DoorLeaf leaf) {
+  const double yaw = wall_yaw + open_angle;
+  const Pose2D p{hinge.x, hinge.y, yaw};
+  std::string variant = std::string(to_string(leaf)) + (open_angle == 0 ? "_closed" : "_open");
+  s.begin_object(Family::door, variant, p);
+  const double t = 0.02, h = 2.05;
+  switch (leaf) {
+    case DoorLeaf::solid: add_box(s, p, {0.5 * width, 0}, 0.5 * width, t, 0, h); break;
+    case DoorLeaf::glass_panel:
+      add_box(s, p, {0.5 * width, 0}, 0.5 * width, t, 0, 1.0);
+      add_box(s, p, {0.5 * width, 0}, 0.5 * width, 0.5 * t, 1.0, h, Material::glass);
+      break;
+    case DoorLeaf::full_glass:
+      add_box(s, p, {0.5 * width, 0}, 0.5 * width - 0.04, 0.5 * t, 0, h, Material::glass);
+      add_box(s, p, {0.02, 0}, 0.02, t, 0, h);
+      add_box(s, p, {width - 0.02, 0}, 0.02, t, 0, h);
+      break;
+  }
+}
+
+inline void add_pillar(Scene& s, Vec2 c, double radius, double height) {
+  s.begin_object(Family::pillar, "round", {c.x, c.y, 0});
+  s.add(Footprint::circle(c, radius), 0, height);
+}
+
+// ---------------------------------------------------------------- tables and desks
+struct TableSize {
+  double length = 1.2, width = 0.8;  // top; a round top uses length as its diameter
+  double top_height = 0.74, top_thickness = 0.03;
+  double leg_radius = 0.025, leg_inset = 0.05;
+  bool pedestal = false;  // one central column (round top) instead of four legs
+  double column_radius = 0.05;
+};
+inline TableSize random_table(Rng& r, bool pedestal) {
+  TableSize t;
+  t.pedestal = pedestal;
+  t.length = pedestal ? r.uniform(0.6, 1.1) : r.uniform(0.8, 2.0);
+  t.width = pedestal ? t.length : r.uniform(0.6, std::min(1.0, t.length));
+  t.top_height = r.uniform(0.70, 0.78);
+  t.top_thickness = r.uniform(0.02, 0.04);
+  t.leg_radius = r.uniform(0.015, 0.035);
+  t.leg_inset = r.uniform(0.03, 0.10);
+  t.column_radius = r.uniform(0.04, 0.07);
+  return t;
+}
+inline Obb table_obb(Pose2D p, const TableSize& t) { return {{p.x, p.y}, p.yaw, 0.5 * t.length, 0.5 * t.width}; }
+
+inline void add_table(Scene& s, Pose2D p, const TableSize& t, std::string variant) {
+  s.begin_object(Family::table, std::move(variant), p);
+  const double under = t.top_height - t.top_thickness;
+  if (t.pedestal) {
+    s.add(Footprint::circle({p.x, p.y}, 0.5 * t.length), under, t.top_height);
+    add_post(s, p, {0, 0}, t.column_radius, 0.04, under);
+    // Foot plate is below eps: neither the laser nor the ground truth can see it.
+    add_post(s, p, {0, 0}, 0.3 * t.length, 0, 0.03);
+    return;
+  }
+  add_box(s, p, {0, 0}, 0.5 * t.length, 0.5 * t.width, under, t.top_height);
+  const double lx = 0.5 * t.length - t.leg_inset, ly = 0.5 * t.width - t.leg_inset;
+  for (Vec2 c : {Vec2{lx, ly}, Vec2{-lx, ly}, Vec2{-lx, -ly}, Vec2{lx, -ly}}) add_post(s, p, c, t.leg_radius, 0, under);
+}
+
+struct DeskSize {
+  double length = 1.6, depth = 0.8, top_height = 0.74, top_thickness = 0.03;
+  double panel_thickness = 0.025;
+  bool modesty_panel = true;  // back panel, 0.35 m up to the top: above the laser
+  bool drawer_unit = false;   // a drawer block instead of the right side panel
+};
+inline DeskSize random_desk(Rng& r) {
+  DeskSize d;
+  d.length = r.uniform(1.2, 1.8);
+  d.depth = r.uniform(0.6, 0.85);
+  d.top_height = r.uniform(0.70, 0.78);
+  d.top_thickness = r.uniform(0.02, 0.04);
+  d.panel_thickness = r.uniform(0.018, 0.03);
+  d.modesty_panel = r.chance(0.5);
+  d.drawer_unit = r.chance(0.3);
+  return d;
+}
+inline Obb desk_obb(Pose2D p, const DeskSize& d) { return {{p.x, p.y}, p.yaw, 0.5 * d.length, 0.5 * d.depth}; }
+
+inline void add_desk(Scene& s, Pose2D p, const DeskSize& d, std::string variant) {
+  s.begin_object(Family::desk, std::move(variant), p);
+  const double under = d.top_height - d.top_thickness;
+  const double hx = 0.5 * d.length, hy = 0.5 * d.depth, pt = 0.5 * d.panel_thickness;
+  add_box(s, p, {0, 0}, hx, hy, under, d.top_height);
+  add_box(s, p, {-hx + pt, 0}, pt, hy, 0, under);
+  if (d.drawer_unit)
+    add_box(s, p, {hx - 0.22, 0.02}, 0.2, hy - 0.04, 0.06, under);
+  else
+    add_box(s, p, {hx - pt, 0}, pt, hy, 0, under);
+  if (d.modesty_panel) add_box(s, p, {0, -hy + pt + 0.02}, hx - 2 * pt, pt, 0.35, under);
+}
+
+// ---------------------------------------------------------------- chairs
+struct ChairSize {
+  double seat = 0.45, seat_height = 0.46, seat_thickness = 0.04;
+  double leg_radius = 0.015;
+  double back_height = 0.40, back_thickness = 0.04;  // back rises this far above the seat
+  bool swivel = false;  // office chair: central column on a five-spoke base
+};
+inline ChairSize random_chair(Rng& r, bool swivel) {
+  ChairSize c;
+  c.swivel = swivel;
+  c.seat = r.uniform(0.40, 0.50);
+  c.seat_height = r.uniform(0.42, 0.50);
+  c.seat_thickness = r.uniform(0.03, 0.06);
+  c.leg_radius = r.uniform(0.010, 0.020);
+  c.back_height = r.uniform(0.30, 0.45);
+  c.back_thickness = r.uniform(0.03, 0.06);
+  return c;
+}
+inline Obb chair_obb(Pose2D p, const ChairSize& c) {
+  const double h = c.swivel ? 0.33 : 0.5 * c.seat;
+  return {{p.x, p.y}, p.yaw, h, h};
+}
+
+inline void add_chair(Scene& s, Pose2D p, const ChairSize& c, std::string variant) {
+  s.begin_object(Family::chair, std::move(variant), p);
+  const double h = 0.5 * c.seat, under = c.seat_height - c.seat_thickness;
+  add_box(s, p, {0, 0}, h, h, under, c.seat_height);
+  add_box(s, p, {0, -h + 0.5 * c.back_thickness}, h, 0.5 * c.back_thickness, c.seat_height,
+          c.seat_height + c.back_height);
+  if (c.swivel) {
+    add_post(s, p, {0, 0}, 0.03, 0.10, under);
+    // Five spokes just above eps: the robot's wheels hit them, the laser passes over them.
+    for (int k = 0; k < 5; ++k) {
+      const double a = two_pi * k / 5;
+      const Pose2D spoke{p.x, p.y, p.yaw + a};
+      add_box(s, spoke, {0.16, 0}, 0.16, 0.02, 0.04, 0.10);
+    }
+    return;
+  }
+  const double l = h - c.leg_radius;
+  for (Vec2 q : {Vec2{l, l}, Vec2{-l, l}, Vec2{-l, -l}, Vec2{l, -l}}) add_post(s, p, q, c.leg_radius, 0, under);
+}
+
+// ---------------------------------------------------------------- shelves, sofas, people
+enum class ShelfKind { overhang, on_legs, wall_cabinet };
+struct ShelfSize {
+  ShelfKind kind = ShelfKind::overhang;
+  double length = 1.0;
+  double depth_low = 0.30, depth_up = 0.45;  // overhang: narrow base, deeper upper part
+  double split_height = 0.6;                 // where the upper part starts (on_legs: leg height)
+  double height = 1.9;                       // top (wall_cabinet: bottom at split_height)
+};
+inline ShelfSize random_shelf(Rng& r) {
+  ShelfSize sh;
+  const double k = r.uniform();
+  sh.kind = k < 0.5 ? ShelfKind::overhang : k < 0.8 ? ShelfKind::on_legs : ShelfKind::wall_cabinet;
+  sh.length = r.uniform(0.6, 2.0);
+  sh.depth_low = r.uniform(0.2, 0.35);
+  sh.depth_up = sh.depth_low + r.uniform(0.1, 0.3);
+  sh.split_height = sh.kind == ShelfKind::overhang ? r.uniform(0.3, 0.9)
+                    : sh.kind == ShelfKind::on_legs ? r.uniform(0.25, 0.4) : r.uniform(0.9, 1.2);
+  sh.height = sh.kind == ShelfKind::wall_cabinet ? sh.split_height + r.uniform(0.4, 0.7) : r.uniform(1.6, 2.1);
+  return sh;
+}
+inline const char* to_string(ShelfKind k) {
+  return k == ShelfKind::overhang ? "overhang" : k == ShelfKind::on_legs ? "on_legs" : "wall_cabinet";
+}
+inline Obb shelf_obb(Pose2D p, const ShelfSize& sh) {
+  const double d = std::max(sh.depth_low, sh.depth_up);
+  return {local_to_world(p, {0, 0.5 * d}), p.yaw, 0.5 * sh.length, 0.5 * d};
+}
+
+// The shelf's back is on the pose's local x axis (y = 0) and it extends toward +y.
+inline void add_shelf(Scene& s, Pose2D p, const ShelfSize& sh) {
+  s.begin_object(Family::shelf, to_string(sh.kind), p);
+  const double hx = 0.5 * sh.length;
+  switch (sh.kind) {
+    case ShelfKind::overhang:
+      add_box(s, p, {0, 0.5 * sh.depth_low}, hx, 0.5 * sh.depth_low, 0, sh.split_height);
+      add_box(s, p, {0, 0.5 * sh.depth_up}, hx, 0.5 * sh.depth_up, sh.split_height, sh.height);
+      break;
+    case ShelfKind::on_legs: {
+      const double d = sh.depth_up;
+      add_box(s, p, {0, 0.5 * d}, hx, 0.5 * d, sh.split_height, sh.height);
+      for (Vec2 q : {Vec2{hx - 0.03, 0.03}, Vec2{-hx + 0.03, 0.03}, Vec2{hx - 0.03, d - 0.03}, Vec2{-hx + 0.03, d - 0.03}})
+        add_box(s, p, q, 0.02, 0.02, 0, sh.split_height);
+      break;
+    }
+    case ShelfKind::wall_cabinet:
+      add_box(s, p, {0, 0.5 * sh.depth_up}, hx, 0.5 * sh.depth_up, sh.split_height, sh.height);
+      break;
+  }
+}
+
+struct SofaSize {
+  double length = 1.8, depth = 0.9, seat_height = 0.42, back_height = 0.85, back_thickness = 0.2;
+  double arm_width = 0.15, arm_height = 0.6;
+};
+inline SofaSize random_sofa(Rng& r) {
+  SofaSize f;
+  f.length = r.uniform(0.8, 2.4);
+  f.depth = r.uniform(0.75, 1.0);
+  f.seat_height = r.uniform(0.38, 0.46);
+  f.back_height = r.uniform(0.7, 0.95);
+  f.back_thickness = r.uniform(0.12, 0.25);
+  f.arm_width = r.uniform(0.08, 0.22);
+  f.arm_height = r.uniform(0.5, 0.68);
+  return f;
+}
+inline Obb sofa_obb(Pose2D p, const SofaSize& f) { return {{p.x, p.y}, p.yaw, 0.5 * f.length, 0.5 * f.depth}; }
+
+// Low and solid down to the floor: the laser sees the whole front.
+inline void add_sofa(Scene& s, Pose2D p, const SofaSize& f) {
+  s.begin_object(Family::sofa, f.length < 1.2 ? "armchair" : "sofa", p);
+  const double hx = 0.5 * f.length, hy = 0.5 * f.depth;
+  add_box(s, p, {0, 0}, hx, hy, 0, f.seat_height);
+  add_box(s, p, {0, -hy + 0.5 * f.back_thickness}, hx, 0.5 * f.back_thickness, 0, f.back_height);
+  for (double sx : {-1.0, 1.0}) add_box(s, p, {sx * (hx - 0.5 * f.arm_width), 0}, 0.5 * f.arm_width, hy, 0, f.arm_height);
+}
+
+struct PersonSize {
+  double leg_radius = 0.06, stance = 0.22, stride = 0.1, leg_height = 0.88;
+  double torso_hx = 0.2, torso_hy = 0.12, torso_top = 1.7;
+};
+inline PersonSize random_person(Rng& r) {
+  PersonSize q;
+  q.leg_radius = r.uniform(0.045, 0.075);
+  q.stance = r.uniform(0.16, 0.30);
+  q.stride = r.uniform(-0.3, 0.3);
+  q.leg_height = r.uniform(0.8, 0.95);
+  q.torso_hx = r.uniform(0.17, 0.24);
+  q.torso_hy = r.uniform(0.10, 0.15);
+  q.torso_top = r.uniform(1.5, 1.9);
+  return q;
+}
+inline Obb person_obb(Pose2D p, const PersonSize& q) {
+  return {{p.x, p.y}, p.yaw, std::max(q.torso_hx, 0.5 * q.stance + q.leg_radius), std::max(q.torso_hy, 0.5 * std::abs(q.stride) + q.leg_radius)};
+}
+
+// Two legs (what the laser sees) under a wider torso (what the robot would bump into).
+inline void add_person(Scene& s, Pose2D p, const PersonSize& q) {
+  s.begin_object(Family::person, "standing", p);
+  add_post(s, p, {-0.5 * q.stance, -0.5 * q.stride}, q.leg_radius, 0, q.leg_height);
+  add_post(s, p, {0.5 * q.stance, 0.5 * q.stride}, q.leg_radius, 0, q.leg_height);
+  add_box(s, p, {0, 0}, q.torso_hx, q.torso_hy, q.leg_height, q.torso_top);
+}
+
+}  // namespace hallucinate::sim
