@@ -37,3 +37,10 @@ target_compile_definitions(no_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
 include(compile_fail.cmake)
 include(package.cmake)
+
+# Each test area (scan/, train/, reliability/, ...) registers its own tests in <area>/tests.cmake
+# with hallucinate_test(); this file stays the same when an area is added.
+file(GLOB _hl_test_areas ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
+foreach(_area ${_hl_test_areas})
+  include(${_area})
+endforeach()

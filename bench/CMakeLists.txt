@@ -1,0 +1,2 @@
+# Google Benchmark suite; built with -O3 -march=native (the library itself forces no flags on users).
+find_package(benchmark REQUIRED)
