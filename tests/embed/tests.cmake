@@ -1,0 +1,16 @@
+# Weights compiled in: the header hallucinate-embed makes from a golden file loads to the same network.
+if(TARGET hallucinate-embed)
+  set(_hl_embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_weights.hpp)
+  add_custom_command(OUTPUT ${_hl_embedded}
+    COMMAND hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/authors_add_g2.safetensors ${_hl_embedded}
+            --name embedded_weights
+    DEPENDS hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/stamp
+    COMMENT "hallucinate-embed: golden weights -> header")
+  hallucinate_test(embedded_weights_test embed/embedded_weights_test.cpp ${_hl_embedded})
+  target_include_directories(embedded_weights_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+
+  # The tool refuses what is not a weights file, and leaves no header behind.
+  add_test(NAME embed_refuses_bad_file
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hallucinate-embed> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/embed-bad
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/refuses_bad_file.cmake)
+endif()
