@@ -130,28 +130,20 @@ class Network {
   void run_layer(Workspace& ws, scalar* out, scalar out_scale) const noexcept {
     const auto& layer = std::get<l>(layers_);
     const scalar* x = std::get<l>(ws.activations_).row(0);
-    constexpr int channels = layer_type<l>::out_channels;
     if constexpr (l == S::layers - 1) {
-      static_assert(channels == 1, "hallucinate: the last layer must have one channel");
-      layer.forward(x, [&](int t, const scalar* acc) {
-        scalar v = acc[0] > scalar(0) ? acc[0] : scalar(0);  // ReLU; NaN -> 0
+      static_assert(layer_type<l>::out_channels == 1, "hallucinate: the last layer must have one channel");
+      convolve<false, false>(layer, x, out, static_cast<const scalar*>(nullptr));
+      for (int t = 0; t < beams; ++t) {
+        scalar v = out[t] > scalar(0) ? out[t] : scalar(0);  // ReLU; NaN -> 0
         v = v < scalar(1) ? v : scalar(1);                     // clamp(max = 1)
         out[t] = out_scale * gamma_power<typename S::gamma>(v);
-      });
+      }
     } else {
-      auto& y = std::get<l + 1>(ws.activations_);
+      scalar* y = std::get<l + 1>(ws.activations_).row(0);
       if constexpr (S::skip_source(l) >= 0) {
-        const auto& skip = std::get<S::skip_source(l) + 1>(ws.activations_);
-        layer.forward(x, [&](int t, const scalar* acc) {
-          scalar* row = y.row(t);
-          const scalar* add = skip.row(t);
-          for (int o = 0; o < channels; ++o) row[o] = (acc[o] > scalar(0) ? acc[o] : scalar(0)) + add[o];
-        });
+        convolve<true, true>(layer, x, y, std::get<S::skip_source(l) + 1>(ws.activations_).row(0));
       } else {
-        layer.forward(x, [&](int t, const scalar* acc) {
-          scalar* row = y.row(t);
-          for (int o = 0; o < channels; ++o) row[o] = acc[o] > scalar(0) ? acc[o] : scalar(0);
-        });
+        convolve<true, false>(layer, x, y, static_cast<const scalar*>(nullptr));
       }
       run_layer<l + 1>(ws, out, out_scale);
     }

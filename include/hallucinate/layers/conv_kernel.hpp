@@ -1,0 +1,168 @@
+// The register-blocked kernel shared by Conv1d and ConvTranspose1d. Both are written as "phases":
+// outputs t = first + out_step * u (u < count) each summing taps q over input rows u * in_step +
+// offset[q]. A Conv1d is one phase (in_step = stride); a stride-s ConvTranspose1d is s phases of a
+// stride-1 convolution (polyphase), so no zero-stuffing and no im2col buffer. The output channels are
+// the vector dimension; a block of TB positions x OB vectors stays in registers across all inputs.
+#pragma once
+
+#include <cstddef>
+#include <utility>
+
+#include "simd.hpp"
+
+namespace hallucinate {
+
+struct Phase {
+  static constexpr int max_taps = 32;
+  int first = 0, count = 0, taps = 0;
+  int tap[max_taps] = {};     // kernel index k
+  int offset[max_taps] = {};  // input row of u = 0
+};
+
+namespace kernel {
+
+struct Blocking {
+  int positions = 1, vectors = 1;  // TB, OB
+};
+
+// Picks TB x OB for one phase by a two-port model (FMAs vs. loads + broadcasts, two of each a cycle),
+// under the register budget; evaluated at compile time.
+constexpr Blocking choose_blocking(int count, int out_vectors, int registers) {
+  Blocking best;
+  if (count < 1) return best;
+  long best_cost = -1;
+  for (int ob = 1; ob <= 8 && ob <= out_vectors; ob *= 2) {
+    if (out_vectors % ob != 0) continue;
+    int tb = (registers - ob - 1) / ob;
+    if (tb > 14) tb = 14;
+    if (tb < 1) tb = 1;
+    if (tb > count) tb = count;
+    auto block_cost = [&](int positions) {
+      const long fma = static_cast<long>(positions) * ob, loads = positions + ob;
+      return fma > loads ? fma : loads;
+    };
+    const long cost = (out_vectors / ob) * ((count / tb) * block_cost(tb) + (count % tb ? block_cost(count % tb) : 0));
+    if (best_cost < 0 || cost < best_cost) {
+      best_cost = cost;
+      best = Blocking{tb, ob};
+    }
+  }
+  return best;
+}
+
+#if HALLUCINATE_SIMD
+// y (row stride Out) = [relu](bias + sum_taps x * w) [+ add], for positions u0 .. u0 + TB - 1 of phase P.
+template <class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
+HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, const T* add) noexcept {
+  using V = simd::vec<T>;
+  constexpr int W = simd::lanes<T>, In = L::in_channels, Out = L::out_channels;
+  constexpr Phase ph = L::phase(P);
+  V acc[TB][OB];
+  for (int v = 0; v < OB; ++v) {
+    const V b = simd::load(layer.bias.data() + (v0 + v) * W);
+    for (int j = 0; j < TB; ++j) acc[j][v] = b;
+  }
+  for (int q = 0; q < ph.taps; ++q) {
+    const T* xr = x + (u0 * L::in_step + ph.offset[q]) * In;
+    const T* w = layer.weight.data() + static_cast<long>(ph.tap[q]) * In * Out + v0 * W;
+    for (int i = 0; i < In; ++i) {
+      V wv[OB];
+#pragma GCC unroll 8
+      for (int v = 0; v < OB; ++v) wv[v] = simd::load(w + i * Out + v * W);
+#pragma GCC unroll 16
+      for (int j = 0; j < TB; ++j) {
+        const V xb = simd::broadcast(xr[j * L::in_step * In + i]);
+#pragma GCC unroll 8
+        for (int v = 0; v < OB; ++v) acc[j][v] += xb * wv[v];
+      }
+    }
+  }
+  for (int j = 0; j < TB; ++j) {
+    const int t = ph.first + L::out_step * (u0 + j);
+    for (int v = 0; v < OB; ++v) {
+      V r = acc[j][v];
+      if constexpr (Relu) r = simd::relu<T>(r);
+      if constexpr (Skip) r += simd::load(add + t * Out + (v0 + v) * W);
+      simd::store(y + t * Out + (v0 + v) * W, r);
+    }
+  }
+}
+
+template <class L, int P, bool Relu, bool Skip, class T>
+HALLUCINATE_INLINE void run_phase(const L& layer, const T* x, T* y, const T* add) noexcept {
+  constexpr Phase ph = L::phase(P);
+  constexpr int out_vectors = L::out_channels / simd::lanes<T>;
+  constexpr Blocking b = choose_blocking(ph.count, out_vectors, simd::registers);
+  constexpr int full = ph.count / b.positions, tail = ph.count % b.positions;
+  for (int v0 = 0; v0 < out_vectors; v0 += b.vectors) {
+    for (int n = 0; n < full; ++n) block<L, P, b.positions, b.vectors, Relu, Skip>(layer, n * b.positions, v0, x, y, add);
+    if constexpr (tail > 0) block<L, P, tail, b.vectors, Relu, Skip>(layer, full * b.positions, v0, x, y, add);
+  }
+}
+
+// One output channel (the decoder's last layer): the input channels are the vector dimension.
+template <class L, int P, class T>
+HALLUCINATE_INLINE void run_phase_single_output(const L& layer, const T* x, T* y) noexcept {
+  using V = simd::vec<T>;
+  constexpr int W = simd::lanes<T>, In = L::in_channels;
+  constexpr Phase ph = L::phase(P);
+  for (int u = 0; u < ph.count; ++u) {
+    V acc = V{};
+    for (int q = 0; q < ph.taps; ++q) {
+      const T* xr = x + (u * L::in_step + ph.offset[q]) * In;
+      const T* w = layer.weight.data() + ph.tap[q] * In;
+      for (int i = 0; i < In; i += W) acc += simd::load(xr + i) * simd::load(w + i);
+    }
+    y[ph.first + L::out_step * u] = layer.bias[0] + simd::sum<T>(acc);
+  }
+}
+#endif
+
+// The portable fallback, and the path for channel counts that are not a multiple of the vector width.
+template <class L, int P, bool Relu, bool Skip, class T>
+inline void run_phase_plain(const L& layer, const T* x, T* y, const T* add) noexcept {
+  constexpr int In = L::in_channels, Out = L::out_channels;
+  constexpr Phase ph = L::phase(P);
+  for (int u = 0; u < ph.count; ++u) {
+    T acc[Out];
+    for (int o = 0; o < Out; ++o) acc[o] = layer.bias[static_cast<std::size_t>(o)];
+    for (int q = 0; q < ph.taps; ++q) {
+      const T* xr = x + (u * L::in_step + ph.offset[q]) * In;
+      const T* w = layer.weight.data() + ph.tap[q] * In * Out;
+      for (int i = 0; i < In; ++i)
+        for (int o = 0; o < Out; ++o) acc[o] += xr[i] * w[i * Out + o];
+    }
+    const int t = ph.first + L::out_step * u;
+    for (int o = 0; o < Out; ++o) {
+      T r = acc[o];
+      if constexpr (Relu) r = r > T(0) ? r : T(0);
+      if constexpr (Skip) r += add[t * Out + o];
+      y[t * Out + o] = r;
+    }
+  }
+}
+
+template <class L, bool Relu, bool Skip, class T, int... P>
+inline void run_phases(const L& layer, const T* x, T* y, const T* add, std::integer_sequence<int, P...>) noexcept {
+#if HALLUCINATE_SIMD
+  constexpr int W = simd::lanes<T>;
+  if constexpr (L::out_channels % W == 0) {
+    (run_phase<L, P, Relu, Skip>(layer, x, y, add), ...);
+    return;
+  } else if constexpr (L::out_channels == 1 && L::in_channels % W == 0 && !Relu && !Skip) {
+    (run_phase_single_output<L, P>(layer, x, y), ...);
+    return;
+  }
+#endif
+  (run_phase_plain<L, P, Relu, Skip>(layer, x, y, add), ...);
+}
+
+}  // namespace kernel
+
+// y = [relu](layer(x)) [+ add]; x, y, add point at row 0 of position-major buffers.
+template <bool Relu, bool Skip, class L, class T>
+inline void convolve(const L& layer, const T* x, T* y, const T* add) noexcept {
+  kernel::run_phases<L, Relu, Skip>(layer, x, y, add, std::make_integer_sequence<int, L::phase_count>{});
+}
+
+}  // namespace hallucinate

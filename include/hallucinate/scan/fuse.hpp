@@ -1,0 +1,41 @@
+// Fusion of a laser reading and the network's hallucinated range for the same beam: the output stays
+// a LaserScan a costmap accepts, and (conservative mode) is never farther than what the laser measured.
+#pragma once
+
+#include <cstdint>
+
+#include "sanitise.hpp"
+
+namespace hallucinate::scan {
+
+enum class Fusion : std::uint8_t {
+  conservative,  // min(laser, hallucinated) on valid beams; obstacles added on beams without a range
+  raw,           // the network's output on every beam, in metres
+};
+
+// What the output holds on a beam whose input had no valid range and where the network sees nothing
+// nearer than its horizon.
+enum class InvalidBeams : std::uint8_t {
+  keep_input,  // the reading as it came (+inf, NaN, -inf, the sentinel): nav2 keeps its own rules for it
+  finite,      // no return -> range_max, too close -> range_min: every output beam is a finite range
+};
+
+// One beam. `laser` the input reading, `state` its sanitised meaning, `reading` what the network was
+// told for a NaN beam, `hallucinated` the network's range [m]. Hallucinations at or beyond `horizon`
+// (the model saturates at s; beyond range_max a costmap discards them) add nothing.
+template <class R>
+R fuse_beam(R laser, BeamState state, Reading nan_reading, R hallucinated, R range_min, R range_max, R horizon,
+            InvalidBeams invalid) noexcept {
+  const bool obstacle = hallucinated < horizon;
+  const R at_least_min = hallucinated > range_min ? hallucinated : range_min;  // a costmap drops < range_min
+  if (state == BeamState::valid) {
+    if (!obstacle) return laser;
+    return at_least_min < laser ? at_least_min : laser;  // never farther than the laser
+  }
+  const bool near = state == BeamState::too_close || (state == BeamState::invalid && nan_reading == Reading::too_close);
+  if (near) return invalid == InvalidBeams::finite ? range_min : laser;  // already the closest statement
+  if (obstacle) return at_least_min;
+  return invalid == InvalidBeams::finite ? range_max : laser;
+}
+
+}  // namespace hallucinate::scan

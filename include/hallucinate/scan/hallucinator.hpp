@@ -1,0 +1,311 @@
+// Hallucinator: a laser scan (or several lasers merged into a 360 degree ring) in, a scan of the same
+// geometry out, with the obstacles the network infers. configure() checks and plans once; process()
+// is noexcept, allocation-free and cannot fail.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+#include "../network.hpp"
+#include "../status.hpp"
+#include "fuse.hpp"
+#include "grid.hpp"
+#include "sanitise.hpp"
+#include "view.hpp"
+#include "windows.hpp"
+
+namespace hallucinate::scan {
+
+// One laser on the robot: its scan geometry and the yaw of its zero angle in the robot frame.
+struct Laser {
+  ScanGeometry geometry;
+  double yaw = 0;  // [rad]
+};
+
+struct Options {
+  Sanitising sanitising = Sanitising::rep117();
+  Fusion fusion = Fusion::conservative;
+  InvalidBeams invalid_beams = InvalidBeams::keep_input;
+  int overlap = -1;                        // beams neighbouring windows share; -1: half a window
+  double model_increment = 0.5 * degrees;  // the training resolution
+  bool ring = false;                       // merge into a 360 degree ring that wraps around
+  double ring_start = -pi;                 // [rad] robot-frame angle of ring beam 0
+  Reading unseen = Reading::no_return;     // ring beams that no laser covers
+  float horizon = 0;                       // [m] ignore hallucinations at or beyond; 0: min(range_max, s)
+};
+
+// What one process() call saw.
+struct Report {
+  SanitiseCounts input;  // the input beams by state, all lasers
+  int closer = 0;        // output beams nearer than the input said (hallucinated obstacles)
+};
+
+template <class Spec, int MaxBeams = 2048, int MaxLasers = 3>
+class Hallucinator {
+ public:
+  using Net = Network<Spec>;
+  using scalar = typename Spec::scalar;
+  static constexpr int window_beams = Net::beams;
+  static constexpr int max_beams = MaxBeams;  // input beams over all lasers, and grid beams
+  static constexpr int max_lasers = MaxLasers;
+  static_assert(MaxBeams >= Net::beams, "hallucinate: MaxBeams must hold at least one window");
+  static_assert(MaxLasers >= 1, "hallucinate: at least one laser");
+
+  // One per thread: the network's activations and every per-scan buffer.
+  class Workspace {
+   public:
+    // After process(): the network's range [m] for each input beam, and the beam's state.
+    const scalar* hallucinated(int laser = 0) const noexcept { return hallucinated_.data() + offset_[at(laser)]; }
+    const BeamState* states(int laser = 0) const noexcept { return states_.data() + offset_[at(laser)]; }
+    // The sanitised network input on the grid, scaled to [0, 1]: what the windows read.
+    const scalar* network_input() const noexcept { return grid_in_.data(); }
+    // The blended network output on the grid [m].
+    const scalar* network_output() const noexcept { return grid_out_.data(); }
+
+   private:
+    friend class Hallucinator;
+    typename Net::Workspace net_{};
+    typename Net::Scan window_in_{}, window_out_{};
+    std::array<scalar, MaxBeams> scaled_{}, hallucinated_{}, grid_in_{}, grid_out_{};
+    std::array<BeamState, MaxBeams> states_{};
+    std::array<int, MaxLasers + 1> offset_{};
+  };
+
+  // The network must outlive this object; it may be loaded before or after configure().
+  explicit Hallucinator(const Net& net) noexcept : net_(&net) {}
+
+  // One laser, its own field of view (a sector; options.ring for a 360 degree laser).
+  Status configure(const ScanGeometry& geometry, const Options& options = Options{}) noexcept {
+    const Laser laser{geometry, 0.0};
+    return configure(&laser, 1, options);
+  }
+
+  // Several lasers merged into one ring (options.ring must be set when count > 1).
+  Status configure(const Laser* lasers, int count, const Options& options) noexcept {
+    configured_ = false;
+    Status s = check(lasers, count, options);
+    if (!s) return s;
+    options_ = options;
+    lasers_count_ = count;
+    int total = 0;
+    for (int l = 0; l < count; ++l) {
+      lasers_[at(l)] = lasers[l];
+      offset_[at(l)] = total;
+      total += lasers[l].geometry.count;
+    }
+    offset_[at(count)] = total;
+
+    const double m = options.model_increment;
+    grid_.increment = m;
+    grid_.ring = options.ring;
+    if (options.ring) {
+      grid_.start = options.ring_start;
+      grid_.beams = static_cast<int>(std::lround(2.0 * pi / m));
+    } else {
+      const ScanGeometry& g = lasers[0].geometry;
+      const double first = g.angle(0), last = g.angle(g.count - 1);
+      grid_.start = (first < last ? first : last) + lasers[0].yaw;
+      grid_.beams = static_cast<int>(std::floor(std::fabs(last - first) / m + Grid::touch)) + 1;
+    }
+    if (grid_.beams > MaxBeams)
+      return Status::error(StatusCode::bad_argument,
+                           "the model grid needs %d beams at %.3f deg, more than the capacity MaxBeams = %d",
+                           grid_.beams, m / degrees, MaxBeams);
+    const int overlap = options.overlap < 0 ? window_beams / 2 : options.overlap;
+    if (!(s = windows_.plan(grid_.beams, options.ring, overlap))) return s;
+
+    for (int j = 0; j < grid_.beams; ++j) covered_[at(j)] = false;
+    for (int l = 0; l < count; ++l) {
+      const Laser& laser = lasers[l];
+      const double inc = std::fabs(double(laser.geometry.angle_increment));
+      const double width = inc > 0.0 ? inc : m;  // a one-beam laser is as wide as a grid beam
+      for (int k = 0; k < laser.geometry.count; ++k) {
+        const BeamSpan sp = grid_.span(laser.yaw + laser.geometry.angle(k), width);
+        spans_[at(offset_[at(l)] + k)] = sp;
+        for (int i = 0; i < sp.count; ++i) covered_[at(wrap(sp.first + i))] = true;
+      }
+    }
+    configured_ = true;
+    return Status::success();
+  }
+
+  bool configured() const noexcept { return configured_; }
+  int lasers() const noexcept { return lasers_count_; }
+  // The output geometry of a laser: the input's, beam for beam.
+  const ScanGeometry& geometry(int laser = 0) const noexcept { return lasers_[at(laser)].geometry; }
+  const Grid& grid() const noexcept { return grid_; }
+  const WindowPlan<scalar, Net::beams, MaxBeams>& windows() const noexcept { return windows_; }
+  bool covered(int grid_beam) const noexcept { return covered_[at(grid_beam)]; }
+  const Options& options() const noexcept { return options_; }
+
+  // One laser: `ranges` has geometry().count readings; `out` as many (it may be `ranges` itself).
+  template <class R>
+  Report process(const R* ranges, R* out, Workspace& ws) const noexcept {
+    return process(&ranges, &out, ws);
+  }
+  template <class R>
+  Report process(const ScanView<R>& laser, R* out, Workspace& ws) const noexcept {
+    return process(laser.ranges, out, ws);
+  }
+  // Several lasers: ranges[l] and out[l] for each configured laser l.
+  template <class R>
+  Report process(const R* const* ranges, R* const* out, Workspace& ws) const noexcept {
+    Report report;
+    if (!configured_) return report;  // configure() returned an error the caller ignored: write nothing
+    const scalar s = net_->max_range();
+    ws.offset_ = offset_;
+    sanitise_all(ranges, s, ws, report);
+    fill_grid(ws);
+    run_windows(s, ws);
+    fuse_all(ranges, out, s, ws, report);
+    return report;
+  }
+
+ private:
+  static constexpr std::size_t at(int i) noexcept { return static_cast<std::size_t>(i); }
+  int wrap(int j) const noexcept { return j < grid_.beams ? j : j - grid_.beams; }
+
+  Status check(const Laser* lasers, int count, const Options& o) const noexcept {
+    if (lasers == nullptr || count < 1 || count > MaxLasers)
+      return Status::error(StatusCode::bad_argument, "%d lasers given: this Hallucinator takes 1 to %d", count,
+                           MaxLasers);
+    if (count > 1 && !o.ring)
+      return Status::error(StatusCode::bad_argument,
+                           "%d lasers need options.ring = true: several lasers merge into a 360 degree ring", count);
+    Status s = o.sanitising.check();
+    if (!s) return s;
+    if (!(o.model_increment > 0.0) || !std::isfinite(o.model_increment) || o.model_increment > pi / Net::beams)
+      return Status::error(StatusCode::bad_argument, "model_increment %g rad: must be in (0, pi/%d]",
+                           o.model_increment, Net::beams);
+    if (o.ring) {
+      const double beams = 2.0 * pi / o.model_increment;
+      if (std::fabs(beams - std::round(beams)) > 1e-6 * beams)
+        return Status::error(StatusCode::bad_argument,
+                             "a ring needs 360 deg to be a whole number of model beams; %.6f deg gives %.4f",
+                             o.model_increment / degrees, beams);
+      if (!std::isfinite(o.ring_start))
+        return Status::error(StatusCode::bad_argument, "ring_start is not finite");
+    }
+    if (!(o.horizon >= 0.0f) || !std::isfinite(o.horizon))
+      return Status::error(StatusCode::bad_argument, "horizon %g m: must be finite and >= 0 (0: automatic)",
+                           double(o.horizon));
+    int total = 0;
+    for (int l = 0; l < count; ++l) {
+      if (!(s = check_laser(lasers[l], l, o))) return s;
+      total += lasers[l].geometry.count;
+      if (total > MaxBeams)
+        return Status::error(StatusCode::bad_argument, "the lasers have %d beams or more, over the capacity MaxBeams = %d",
+                             total, MaxBeams);
+    }
+    return Status::success();
+  }
+
+  static Status check_laser(const Laser& laser, int l, const Options& o) noexcept {
+    const ScanGeometry& g = laser.geometry;
+    if (g.count < 1 || g.count > MaxBeams)
+      return Status::error(StatusCode::bad_argument, "laser %d: %d beams; 1 to MaxBeams = %d expected", l, g.count,
+                           MaxBeams);
+    if (!std::isfinite(g.angle_min) || !std::isfinite(g.angle_max) || !std::isfinite(g.angle_increment) ||
+        !std::isfinite(laser.yaw) || std::fabs(g.angle_min) > 4.0 * pi || std::fabs(laser.yaw) > 4.0 * pi)
+      return Status::error(StatusCode::bad_argument, "laser %d: angles must be finite radians", l);
+    const double inc = std::fabs(double(g.angle_increment));
+    if (g.count > 1 && !(inc > 0.0))
+      return Status::error(StatusCode::bad_argument, "laser %d: angle_increment is 0", l);
+    if (inc > 0.25 * pi)
+      return Status::error(StatusCode::bad_argument, "laser %d: angle_increment %g rad, over 45 deg: degrees given as radians?",
+                           l, double(g.angle_increment));
+    // Drivers disagree by one beam about angle_max; more than that is a unit or count mistake.
+    const double last = g.angle(g.count - 1);
+    if (g.count > 1 && std::fabs(last - double(g.angle_max)) > 1.01 * inc)
+      return Status::error(StatusCode::bad_argument,
+                           "laser %d: angle_max %.6f but angle_min + (count - 1) * angle_increment = %.6f (%d beams)",
+                           l, double(g.angle_max), last, g.count);
+    if (!o.ring && std::fabs(last - double(g.angle_min)) > 2.0 * pi)
+      return Status::error(StatusCode::bad_argument, "laser %d covers more than 360 deg: use options.ring", l);
+    if (!std::isfinite(g.range_min) || !std::isfinite(g.range_max) || !(g.range_min >= 0.0f) ||
+        !(g.range_max > g.range_min))
+      return Status::error(StatusCode::bad_argument,
+                           "laser %d: range_min %g, range_max %g m: need finite 0 <= range_min < range_max", l,
+                           double(g.range_min), double(g.range_max));
+    return Status::success();
+  }
+
+  template <class R>
+  void sanitise_all(const R* const* ranges, scalar s, Workspace& ws, Report& report) const noexcept {
+    for (int l = 0; l < lasers_count_; ++l) {
+      const int o = offset_[at(l)];
+      report.input += sanitise(ranges[l], lasers_[at(l)].geometry, options_.sanitising, s, ws.scaled_.data() + o,
+                               ws.states_.data() + o);
+    }
+  }
+
+  // Each grid beam: the minimum of the laser beams overlapping it (conservative both ways: a
+  // coarser grid keeps the nearest reading, a finer one copies the nearer of two neighbours).
+  void fill_grid(Workspace& ws) const noexcept {
+    const scalar unseen = options_.unseen == Reading::no_return ? scalar(1) : scalar(0);
+    for (int j = 0; j < grid_.beams; ++j) ws.grid_in_[at(j)] = covered_[at(j)] ? scalar(1) : unseen;
+    for (int b = 0; b < offset_[at(lasers_count_)]; ++b) {
+      const BeamSpan sp = spans_[at(b)];
+      const scalar v = ws.scaled_[at(b)];
+      for (int i = 0; i < sp.count; ++i) {
+        scalar& g = ws.grid_in_[at(wrap(sp.first + i))];
+        g = v < g ? v : g;
+      }
+    }
+  }
+
+  void run_windows(scalar s, Workspace& ws) const noexcept {
+    constexpr int n = Net::beams;
+    for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] = scalar(0);
+    for (int w = 0; w < windows_.count; ++w) {
+      for (int t = 0; t < n; ++t) ws.window_in_[at(t)] = ws.grid_in_[at(windows_.beam(w, t))];
+      net_->infer(ws.window_in_.data(), ws.window_out_.data(), ws.net_);
+      for (int t = 0; t < n; ++t) ws.grid_out_[at(windows_.beam(w, t))] += windows_.weight[at(t)] * ws.window_out_[at(t)];
+    }
+    for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] *= windows_.inverse_weight_sum[at(j)] * s;
+  }
+
+  template <class R>
+  void fuse_all(const R* const* ranges, R* const* out, scalar s, Workspace& ws, Report& report) const noexcept {
+    for (int l = 0; l < lasers_count_; ++l) {
+      const ScanGeometry& g = lasers_[at(l)].geometry;
+      const int o = offset_[at(l)];
+      const R range_min = static_cast<R>(g.range_min), range_max = static_cast<R>(g.range_max);
+      const double auto_horizon = double(s) < double(g.range_max) ? double(s) : double(g.range_max);
+      const double h = options_.horizon > 0.0f && double(options_.horizon) < auto_horizon ? double(options_.horizon)
+                                                                                          : auto_horizon;
+      const R horizon = static_cast<R>(h);
+      for (int k = 0; k < g.count; ++k) {
+        const BeamSpan sp = spans_[at(o + k)];
+        scalar nearest = s;
+        for (int i = 0; i < sp.count; ++i) {
+          const scalar v = ws.grid_out_[at(wrap(sp.first + i))];
+          nearest = v < nearest ? v : nearest;
+        }
+        ws.hallucinated_[at(o + k)] = nearest;
+        const R laser = ranges[l][k];
+        const R hallucinated = static_cast<R>(nearest);
+        const R fused = options_.fusion == Fusion::raw
+                            ? hallucinated
+                            : fuse_beam(laser, ws.states_[at(o + k)], options_.sanitising.nan, hallucinated, range_min,
+                                        range_max, horizon, options_.invalid_beams);
+        report.closer += fused < laser || (fused == fused && laser != laser);
+        out[l][k] = fused;
+      }
+    }
+  }
+
+  const Net* net_;
+  bool configured_ = false;
+  Options options_{};
+  int lasers_count_ = 0;
+  std::array<Laser, MaxLasers> lasers_{};
+  std::array<int, MaxLasers + 1> offset_{};
+  Grid grid_{};
+  WindowPlan<scalar, Net::beams, MaxBeams> windows_{};
+  std::array<BeamSpan, MaxBeams> spans_{};  // grid beams of each input beam, all lasers in a row
+  std::array<bool, MaxBeams> covered_{};
+};
+
+}  // namespace hallucinate::scan

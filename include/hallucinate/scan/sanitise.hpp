@@ -1,0 +1,141 @@
+// Sanitising: what each raw reading (NaN, +-inf, sentinels, out of limits) means, per REP 117, and
+// the network's scaled input for it. Presets: rep117() (default) and authors_training().
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "../status.hpp"
+#include "view.hpp"
+
+namespace hallucinate::scan {
+
+// What the laser said about one beam.
+enum class BeamState : std::uint8_t {
+  valid,      // a range the laser measured
+  too_far,    // +inf or >= range_max: no return within range
+  too_close,  // -inf or < range_min: something is right here
+  invalid,    // NaN
+  sentinel,   // a driver's "no return" code the user named (81.91, 50.0, ...)
+};
+
+// How the network is told about a beam without a usable range.
+enum class Reading : std::uint8_t {
+  no_return,  // free up to the model's max range s (scaled 1), as the training data had it
+  too_close,  // an obstacle at the robot (scaled 0)
+};
+
+struct SanitiseCounts {
+  int valid = 0, too_far = 0, too_close = 0, invalid = 0, sentinel = 0;
+
+  int total() const noexcept { return valid + too_far + too_close + invalid + sentinel; }
+  void add(BeamState s) noexcept {
+    // Branch-free increments would need an array; five counters read better at the call site.
+    valid += s == BeamState::valid;
+    too_far += s == BeamState::too_far;
+    too_close += s == BeamState::too_close;
+    invalid += s == BeamState::invalid;
+    sentinel += s == BeamState::sentinel;
+  }
+  SanitiseCounts& operator+=(const SanitiseCounts& o) noexcept {
+    valid += o.valid, too_far += o.too_far, too_close += o.too_close, invalid += o.invalid,
+        sentinel += o.sentinel;
+    return *this;
+  }
+};
+
+struct Sanitising {
+  static constexpr int max_sentinels = 8;
+
+  Reading nan = Reading::no_return;              // NaN: REP 117 "invalid"; default: no return
+  Reading below_range_min = Reading::too_close;  // -inf and r < range_min
+  bool range_limits = true;                      // false: range_min / range_max are not applied
+  std::array<float, max_sentinels> sentinels{};  // readings that mean "no return" for this driver
+  int sentinel_count = 0;
+  float sentinel_tolerance = 5e-4f;  // [m] logs print ranges with 2-3 decimals
+
+  // Names a sentinel; past max_sentinels the count still grows so that check() reports it.
+  Sanitising& no_return_at(float value) noexcept {
+    if (sentinel_count >= 0 && sentinel_count < max_sentinels)
+      sentinels[static_cast<std::size_t>(sentinel_count)] = value;
+    ++sentinel_count;
+    return *this;
+  }
+
+  // REP 117: NaN -> no return, +inf and >= range_max -> no return, -inf and < range_min -> too close.
+  static Sanitising rep117() noexcept { return Sanitising{}; }
+  // The authors' training data: only NaN and +inf were replaced (by s = 30 m); every finite value
+  // went in as it was (clamped to [0, s] by the network), -inf as 0. The shipped model saw exactly this.
+  static Sanitising authors_training() noexcept {
+    Sanitising s;
+    s.range_limits = false;
+    return s;
+  }
+
+  Status check() const noexcept {
+    if (sentinel_count < 0 || sentinel_count > max_sentinels)
+      return Status::error(StatusCode::bad_argument, "sanitising: %d sentinels named, at most %d", sentinel_count,
+                           max_sentinels);
+    for (int i = 0; i < sentinel_count; ++i) {
+      if (!std::isfinite(sentinels[static_cast<std::size_t>(i)]))
+        return Status::error(StatusCode::bad_argument,
+                             "sanitising: sentinel %d is not finite (NaN and inf have their own rules)", i);
+    }
+    if (!(sentinel_tolerance >= 0.0f) || !std::isfinite(sentinel_tolerance))
+      return Status::error(StatusCode::bad_argument, "sanitising: sentinel_tolerance must be finite and >= 0");
+    return Status::success();
+  }
+
+  bool is_sentinel(double r) const noexcept {
+    bool hit = false;
+    for (int i = 0; i < sentinel_count && i < max_sentinels; ++i)
+      hit = hit || std::fabs(r - double(sentinels[static_cast<std::size_t>(i)])) <= double(sentinel_tolerance);
+    return hit;
+  }
+};
+
+// One reading: its state, and in `scaled` the network input in [0, 1] (range / max_range).
+// Never lets NaN through: every branch below assigns a finite value.
+template <class R, class T>
+BeamState sanitise_beam(R r, const Sanitising& s, double range_min, double range_max, T inv_max_range,
+                        T& scaled) noexcept {
+  const T far = T(1), near = T(0);
+  const double d = static_cast<double>(r);
+  if (d != d) {
+    scaled = s.nan == Reading::no_return ? far : near;
+    return BeamState::invalid;
+  }
+  if (s.is_sentinel(d)) {
+    scaled = far;
+    return BeamState::sentinel;
+  }
+  const bool below = d == -INFINITY || (s.range_limits && d < range_min);
+  if (below) {
+    scaled = s.below_range_min == Reading::too_close ? near : far;
+    return BeamState::too_close;
+  }
+  if (d == INFINITY || (s.range_limits && d >= range_max)) {
+    scaled = far;
+    return BeamState::too_far;
+  }
+  const T v = static_cast<T>(d) * inv_max_range;
+  scaled = v < near ? near : (v > far ? far : v);
+  return BeamState::valid;
+}
+
+// A whole scan: scaled[k] and states[k] for every beam, and the counts.
+template <class R, class T>
+SanitiseCounts sanitise(const R* ranges, const ScanGeometry& g, const Sanitising& s, T max_range, T* scaled,
+                        BeamState* states) noexcept {
+  SanitiseCounts counts;
+  const T inv = T(1) / max_range;
+  for (int k = 0; k < g.count; ++k) {
+    const BeamState st = sanitise_beam(ranges[k], s, double(g.range_min), double(g.range_max), inv, scaled[k]);
+    states[k] = st;
+    counts.add(st);
+  }
+  return counts;
+}
+
+}  // namespace hallucinate::scan
