@@ -48,11 +48,13 @@ endif()
 # Where the read-only material of ../shared lives (real laser logs); tests skip without it.
 set(HALLUCINATE_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Project's shared/ folder")
 
+if(HALLUCINATE_BUILD_TESTS)
+  enable_testing()  # before tools/, which register tests of their own
+endif()
 if(HALLUCINATE_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
 if(HALLUCINATE_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(HALLUCINATE_BUILD_EXAMPLES)

@@ -10,3 +10,25 @@ target_compile_definitions(hallucinate_bench PRIVATE HALLUCINATE_GOLDEN_DIR="${C
 if(TARGET hallucinate_goldens)
   add_dependencies(hallucinate_bench hallucinate_goldens)
 endif()
+
+# libtorch, when Debian's libtorch-dev is installed: the TorchScript model is traced at build time.
+find_package(Torch QUIET)
+if(Torch_FOUND AND TARGET hallucinate_goldens)
+  set(_hl_model ${CMAKE_CURRENT_BINARY_DIR}/authors_add_g2.pt)
+  add_custom_command(OUTPUT ${_hl_model}
+    COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/trace_model.py
+            ${CMAKE_BINARY_DIR}/golden/authors_add_g2.safetensors ${_hl_model}
+    DEPENDS hallucinate_goldens ${PROJECT_SOURCE_DIR}/python/trace_model.py
+    COMMENT "PyTorch: tracing the reference model for the libtorch benchmark")
+  add_custom_target(hallucinate_torchscript DEPENDS ${_hl_model})
+  target_sources(hallucinate_bench PRIVATE libtorch_bench.cpp)
+  target_link_libraries(hallucinate_bench PRIVATE ${TORCH_LIBRARIES})
+  # Which BLAS libtorch will get: the alternative libblas.so.3 points to.
+  get_filename_component(_hl_blas /usr/lib/x86_64-linux-gnu/libblas.so.3 REALPATH)
+  target_compile_definitions(hallucinate_bench PRIVATE HALLUCINATE_TORCHSCRIPT_MODEL="${_hl_model}"
+                             HALLUCINATE_BLAS_LABEL="BLAS ${_hl_blas}")
+  add_dependencies(hallucinate_bench hallucinate_torchscript)
+  message(STATUS "hallucinate: libtorch ${Torch_VERSION} found, the benchmark compares with it")
+else()
+  message(STATUS "hallucinate: libtorch not found, the benchmark runs without it")
+endif()

@@ -1,8 +1,8 @@
 // The network's latency against this machine's FMA peak: single scan, data kinds, batches, and the
-// plain reference implementation, all in one run. Efficiency = achieved GFLOP/s / measured peak.
+// plain reference implementation, all in one run. Efficiency = achieved GFLOP/s / measured peak, both
+// over this thread's CPU time.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -68,14 +68,14 @@ void BM_SingleScan(benchmark::State& state) {
   auto ws = std::make_unique<Net::Workspace>();
   const Net::Scan in = make_scan(static_cast<Input>(state.range(0)));
   Net::Scan out{};
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   for (auto _ : state) {
     net.infer(in, out, *ws);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
   set_efficiency(state, static_cast<double>(state.iterations()),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+                 cpu_seconds() - start);
   state.SetLabel(state.range(0) == 0 ? "walls" : state.range(0) == 1 ? "zeros" : state.range(0) == 2 ? "ones"
                  : state.range(0) == 3 ? "nan-sanitised" : "denormal");
   state.counters["weights_bytes"] = sizeof(Net);
@@ -92,12 +92,12 @@ void BM_Batch(benchmark::State& state) {
     in[static_cast<std::size_t>(b)] = make_scan(Input::walls);
     in[static_cast<std::size_t>(b)][static_cast<std::size_t>(b % Net::beams)] = 0.9f;
   }
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   for (auto _ : state) {
     for (int b = 0; b < batch; ++b) net.infer(in[static_cast<std::size_t>(b)], out[static_cast<std::size_t>(b)], *ws);
     benchmark::ClobberMemory();
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = cpu_seconds() - start;
   set_efficiency(state, static_cast<double>(state.iterations()) * batch, seconds);
   state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()) * batch, benchmark::Counter::kIsRate);
 }
@@ -114,10 +114,10 @@ void BM_PlainReference(benchmark::State& state) {
   std::vector<double> x(DefaultSpec::beams);
   const Net::Scan s = make_scan(Input::walls);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = s[i];
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   for (auto _ : state) benchmark::DoNotOptimize(reference.forward(x));
   set_efficiency(state, static_cast<double>(state.iterations()),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+                 cpu_seconds() - start);
 }
 BENCHMARK(BM_PlainReference)->Unit(benchmark::kMicrosecond);
 

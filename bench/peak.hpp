@@ -2,12 +2,19 @@
 // width the compiler targets: the yardstick for every efficiency counter in the suite.
 #pragma once
 
-#include <chrono>
+#include <ctime>
 
 #include <benchmark/benchmark.h>
 #include <hallucinate/layers/simd.hpp>
 
 namespace hallucinate::bench {
+
+// This thread's CPU seconds: on a shared machine, time other processes take is not ours.
+inline double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // GFLOP/s of `rounds` x (accumulators x lanes) FMAs, two FLOPs each.
 inline double fma_gflops(long rounds) {
@@ -16,12 +23,12 @@ inline double fma_gflops(long rounds) {
   V acc[accumulators];
   for (int a = 0; a < accumulators; ++a) acc[a] = simd::broadcast(0.01f * static_cast<float>(a + 1));
   const V m = simd::broadcast(0.999999f), c = simd::broadcast(1e-7f);
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   for (long r = 0; r < rounds; ++r) {
 #pragma GCC unroll 32
     for (int a = 0; a < accumulators; ++a) acc[a] = acc[a] * m + c;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = cpu_seconds() - start;
   float sink = 0;
   for (int a = 0; a < accumulators; ++a) sink += acc[a][0];
   benchmark::DoNotOptimize(sink);

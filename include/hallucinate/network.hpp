@@ -13,6 +13,7 @@
 #include "layers/activation.hpp"
 #include "layers/conv1d.hpp"
 #include "layers/conv_transpose1d.hpp"
+#include "layers/guard.hpp"
 #include "scan_traits.hpp"
 #include "spec.hpp"
 
@@ -62,6 +63,7 @@ class Network {
   class Workspace {
     friend class Network;
     typename tuples::activations activations_{};
+    alignas(64) std::array<scalar, static_cast<std::size_t>(beams)> raw_output_{};  // before the head
   };
 
   // Scaled interface, the network's own: beams in [0, 1] (range / max_range) in, [0, 1] out.
@@ -114,30 +116,18 @@ class Network {
   }
 
   void run(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws) const noexcept {
-    auto& first = std::get<0>(ws.activations_);
-    constexpr scalar smallest_normal = std::numeric_limits<scalar>::min();
-    for (int t = 0; t < beams; ++t) {
-      scalar v = in[t] * in_scale;
-      v = (v == v) ? v : scalar(1);              // NaN: no return
-      v = v < scalar(1) ? v : scalar(1);         // +inf and beyond max range
-      v = v >= smallest_normal ? v : scalar(0);  // negative, -inf, denormal
-      first.row(t)[0] = v;
-    }
-    run_layer<0>(ws, out, out_scale);
+    guard_input<scalar, beams>(in, in_scale, std::get<0>(ws.activations_).row(0));
+    run_layer<0>(ws);
+    apply_head<typename S::gamma, scalar, beams>(ws.raw_output_.data(), out_scale, out);
   }
 
   template <int l>
-  void run_layer(Workspace& ws, scalar* out, scalar out_scale) const noexcept {
+  void run_layer(Workspace& ws) const noexcept {
     const auto& layer = std::get<l>(layers_);
     const scalar* x = std::get<l>(ws.activations_).row(0);
     if constexpr (l == S::layers - 1) {
       static_assert(layer_type<l>::out_channels == 1, "hallucinate: the last layer must have one channel");
-      convolve<false, false>(layer, x, out, static_cast<const scalar*>(nullptr));
-      for (int t = 0; t < beams; ++t) {
-        scalar v = out[t] > scalar(0) ? out[t] : scalar(0);  // ReLU; NaN -> 0
-        v = v < scalar(1) ? v : scalar(1);                     // clamp(max = 1)
-        out[t] = out_scale * gamma_power<typename S::gamma>(v);
-      }
+      convolve<false, false>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
     } else {
       scalar* y = std::get<l + 1>(ws.activations_).row(0);
       if constexpr (S::skip_source(l) >= 0) {
@@ -145,7 +135,7 @@ class Network {
       } else {
         convolve<true, false>(layer, x, y, static_cast<const scalar*>(nullptr));
       }
-      run_layer<l + 1>(ws, out, out_scale);
+      run_layer<l + 1>(ws);
     }
   }
 

@@ -85,7 +85,7 @@ class Backprop {
   // Afterwards gradient() holds d loss / d parameter (trainer layout) and the running statistics
   // have moved one step, as PyTorch's forward in train mode moves them.
   double forward_backward(const T* x, const T* y, int batch) {
-    run(x, y, batch, nullptr);
+    run(from_arrays(x, y), batch, nullptr);
     return loss_;
   }
   // The same, then after_gradient(thread, begin, end) on every thread for its slice of the flat
@@ -93,7 +93,15 @@ class Backprop {
   template <class Update>
   double step(const T* x, const T* y, int batch, Update&& after_gradient) {
     std::function<void(int, std::size_t, std::size_t)> f = after_gradient;
-    run(x, y, batch, &f);
+    run(from_arrays(x, y), batch, &f);
+    return loss_;
+  }
+  // The same with the batch made on the worker threads: fill(i, x_out, y_out) writes sample i
+  // (scan and target, beams values each); each thread fills the samples it trains on.
+  template <class Fill, class Update>
+  double step_filled(Fill&& fill, int batch, Update&& after_gradient) {
+    std::function<void(int, std::size_t, std::size_t)> f = after_gradient;
+    run(Filler(fill), batch, &f);
     return loss_;
   }
 
@@ -147,7 +155,15 @@ class Backprop {
     }
   }
 
-  void run(const T* x, const T* y, int batch, std::function<void(int, std::size_t, std::size_t)>* update) {
+  using Filler = std::function<void(int, T*, T*)>;
+  static Filler from_arrays(const T* x, const T* y) {
+    return [x, y](int i, T* xo, T* yo) {
+      std::copy(x + static_cast<std::size_t>(i) * beams, x + static_cast<std::size_t>(i + 1) * beams, xo);
+      std::copy(y + static_cast<std::size_t>(i) * beams, y + static_cast<std::size_t>(i + 1) * beams, yo);
+    };
+  }
+
+  void run(const Filler& fill, int batch, std::function<void(int, std::size_t, std::size_t)>* update) {
     if (batch < 1 || batch > max_batch_) throw std::invalid_argument("hallucinate::train: batch size out of range");
     batch_ = batch;
     const int threads = pool_.size();
@@ -155,18 +171,12 @@ class Backprop {
       work_[t].begin = batch * t / threads;
       work_[t].count = batch * (t + 1) / threads - work_[t].begin;
     }
-    pool_.run([&](int t) { job(t, x, y, update); });
+    pool_.run([&](int t) { job(t, fill, update); });
   }
 
-  void job(int t, const T* x, const T* y, std::function<void(int, std::size_t, std::size_t)>* update) {
+  void job(int t, const Filler& fill, std::function<void(int, std::size_t, std::size_t)>* update) {
     Work& w = work_[t];
-    for (int b = 0; b < w.count; ++b) {
-      T* row = w.x[0].row(b, 0);
-      const T* src = x + static_cast<std::size_t>(w.begin + b) * beams;
-      for (int i = 0; i < beams; ++i) row[i] = src[i];
-      std::copy(y + static_cast<std::size_t>(w.begin + b) * beams, y + static_cast<std::size_t>(w.begin + b + 1) * beams,
-                w.target.begin() + static_cast<std::ptrdiff_t>(b) * beams);
-    }
+    for (int b = 0; b < w.count; ++b) fill(w.begin + b, w.x[0].row(b, 0), w.target.data() + static_cast<std::size_t>(b) * beams);
     std::fill(w.grad.begin(), w.grad.end(), T(0));
     forward_layers(w, t, std::make_integer_sequence<int, L>{});
     head(w, t);

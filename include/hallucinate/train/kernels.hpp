@@ -23,46 +23,85 @@ struct RowMap {
 
 namespace kernel_detail {
 
-// Columns per register tile: two 64-byte vectors.
+// The widest vector the compiler was told it may use; GCC/Clang vector extensions, so the same
+// code becomes AVX-512, AVX or SSE instructions (or scalar code) for whatever target is built.
+#if defined(__AVX512F__)
+constexpr int vector_bytes = 64;
+#elif defined(__AVX__)
+constexpr int vector_bytes = 32;
+#else
+constexpr int vector_bytes = 16;
+#endif
 template <class T>
-constexpr int tile_columns = static_cast<int>(128 / sizeof(T));
-constexpr int tile_rows = 6;
+struct Vector {
+  typedef T type __attribute__((vector_size(vector_bytes)));
+  static constexpr int width = vector_bytes / static_cast<int>(sizeof(T));
+  static type load(const T* p) noexcept {
+    type v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+  }
+  static void store(T* p, type v) noexcept { __builtin_memcpy(p, &v, sizeof v); }
+};
 
-// c[m] (=|+=) sum_p a[m][p] * B[p][n0 .. n0 + NR). Rows of C may overlap in memory: each row is
-// added in turn, never read before the previous row's store, so overlapping windows sum correctly.
-template <class T, int P, int N, int MR, int NR, bool Add>
+constexpr int tile_rows = 6;     // register tile: 6 rows x 2 vectors = 12 accumulators
+constexpr int tile_vectors = 2;
+
+// c[m][n0 ..) (=|+=) sum_p a[m][p] * B[p][n0 ..) for NV vectors of columns. Rows of C may overlap
+// in memory: each row is added in turn, after the previous row's store, so overlapping windows sum.
+template <class T, int P, int N, int MR, int NV, bool Add>
 inline void product_tile(const T* const* a, T* const* c, const T* b, const T* bias) noexcept {
-  T acc[MR][NR];
-#pragma GCC unroll 64
+  using V = Vector<T>;
+  using v_t = typename V::type;
+  constexpr int W = V::width;
+  v_t acc[MR][NV];
+#pragma GCC unroll 16
   for (int m = 0; m < MR; ++m)
-#pragma GCC unroll 64
-    for (int n = 0; n < NR; ++n) acc[m][n] = T(0);
+#pragma GCC unroll 16
+    for (int v = 0; v < NV; ++v) acc[m][v] = v_t{};
   for (int p = 0; p < P; ++p) {
     const T* bp = b + static_cast<std::ptrdiff_t>(p) * N;
-#pragma GCC unroll 64
+    v_t bv[NV];
+#pragma GCC unroll 16
+    for (int v = 0; v < NV; ++v) bv[v] = V::load(bp + v * W);
+#pragma GCC unroll 16
     for (int m = 0; m < MR; ++m) {
       const T av = a[m][p];
-#pragma GCC unroll 64
-      for (int n = 0; n < NR; ++n) acc[m][n] += av * bp[n];
+#pragma GCC unroll 16
+      for (int v = 0; v < NV; ++v) acc[m][v] += av * bv[v];
     }
   }
-#pragma GCC unroll 64
+#pragma GCC unroll 16
   for (int m = 0; m < MR; ++m) {
-    T* cm = c[m];
-    if constexpr (Add) {
-#pragma GCC unroll 64
-      for (int n = 0; n < NR; ++n) cm[n] += acc[m][n];
-    } else if (bias != nullptr) {
-#pragma GCC unroll 64
-      for (int n = 0; n < NR; ++n) cm[n] = acc[m][n] + bias[n];
-    } else {
-#pragma GCC unroll 64
-      for (int n = 0; n < NR; ++n) cm[n] = acc[m][n];
+#pragma GCC unroll 16
+    for (int v = 0; v < NV; ++v) {
+      T* cm = c[m] + v * W;
+      if constexpr (Add) {
+        V::store(cm, V::load(cm) + acc[m][v]);
+      } else if (bias != nullptr) {
+        V::store(cm, acc[m][v] + V::load(bias + v * W));
+      } else {
+        V::store(cm, acc[m][v]);
+      }
     }
   }
 }
 
-template <class T, int P, int N, int NR, bool Add>
+// The same for the last N % width columns, in plain scalar code (only the 1-channel layers).
+template <class T, int P, int N, int MR, int NR, bool Add>
+inline void product_tail(const T* const* a, T* const* c, const T* b, const T* bias) noexcept {
+  T acc[MR][NR] = {};
+  for (int p = 0; p < P; ++p)
+    for (int m = 0; m < MR; ++m)
+      for (int n = 0; n < NR; ++n) acc[m][n] += a[m][p] * b[static_cast<std::ptrdiff_t>(p) * N + n];
+  for (int m = 0; m < MR; ++m)
+    for (int n = 0; n < NR; ++n) {
+      if constexpr (Add) c[m][n] += acc[m][n];
+      else c[m][n] = acc[m][n] + (bias ? bias[n] : T(0));
+    }
+}
+
+template <class T, int P, int N, int NV, int NR, bool Add>
 inline void product_columns(const RowMap<const T>& a, const RowMap<T>& c, int rows, const T* b, int n0,
                             const T* bias) noexcept {
   const T* an[tile_rows];
@@ -75,12 +114,14 @@ inline void product_columns(const RowMap<const T>& a, const RowMap<T>& c, int ro
       an[m] = a.at(r + m);
       cn[m] = c.at(r + m) + n0;
     }
-    product_tile<T, P, N, tile_rows, NR, Add>(an, cn, bn, biasn);
+    if constexpr (NV > 0) product_tile<T, P, N, tile_rows, NV, Add>(an, cn, bn, biasn);
+    else product_tail<T, P, N, tile_rows, NR, Add>(an, cn, bn, biasn);
   }
   for (; r < rows; ++r) {
     an[0] = a.at(r);
     cn[0] = c.at(r) + n0;
-    product_tile<T, P, N, 1, NR, Add>(an, cn, bn, biasn);
+    if constexpr (NV > 0) product_tile<T, P, N, 1, NV, Add>(an, cn, bn, biasn);
+    else product_tail<T, P, N, 1, NR, Add>(an, cn, bn, biasn);
   }
 }
 
@@ -92,47 +133,72 @@ inline void product_columns(const RowMap<const T>& a, const RowMap<T>& c, int ro
 template <class T, int P, int N, bool Add>
 inline void product(const RowMap<const T>& a, const RowMap<T>& c, int rows, const T* b,
                     const T* bias = nullptr) noexcept {
-  constexpr int NR = kernel_detail::tile_columns<T>;
-  constexpr int full = N / NR;
-  for (int j = 0; j < full; ++j) kernel_detail::product_columns<T, P, N, NR, Add>(a, c, rows, b, j * NR, bias);
-  if constexpr (N % NR != 0)
-    kernel_detail::product_columns<T, P, N, N % NR, Add>(a, c, rows, b, full * NR, bias);
+  using namespace kernel_detail;
+  constexpr int W = Vector<T>::width;
+  constexpr int vectors = N / W;
+  constexpr int pairs = vectors / tile_vectors;
+  for (int j = 0; j < pairs; ++j) product_columns<T, P, N, tile_vectors, 0, Add>(a, c, rows, b, j * tile_vectors * W, bias);
+  if constexpr (vectors % tile_vectors != 0)
+    product_columns<T, P, N, vectors % tile_vectors, 0, Add>(a, c, rows, b, pairs * tile_vectors * W, bias);
+  if constexpr (N % W != 0) product_columns<T, P, N, 0, N % W, Add>(a, c, rows, b, vectors * W, bias);
 }
 
 namespace kernel_detail {
-// G[m0 + m][n0 + n] += sum over rows r of A[r][m0 + m] * B[r][n0 + n]: a register tile of a
-// weight gradient, summed over every window of every sample before it touches memory.
-template <class T, int M, int N, int MR, int NR>
+// G[m0 + m][n0 ..) += sum over rows r of A[r][m0 + m] * B[r][n0 ..): a register tile of a weight
+// gradient, summed over every window of every sample before it touches memory.
+template <class T, int M, int N, int MR, int NV, int NR>
 inline void outer_tile(const RowMap<const T>& a, const RowMap<const T>& b, int samples, int m0, int n0,
                        T* g) noexcept {
-  T acc[MR][NR];
-#pragma GCC unroll 64
-  for (int m = 0; m < MR; ++m)
-#pragma GCC unroll 64
-    for (int n = 0; n < NR; ++n) acc[m][n] = T(0);
-  for (int s = 0; s < samples; ++s) {
-    const T* ar = a.base + s * a.sample_stride + m0;
-    const T* br = b.base + s * b.sample_stride + n0;
-    for (int t = 0; t < a.per_sample; ++t, ar += a.row_stride, br += b.row_stride) {
-#pragma GCC unroll 64
-      for (int m = 0; m < MR; ++m) {
-        const T av = ar[m];
-#pragma GCC unroll 64
-        for (int n = 0; n < NR; ++n) acc[m][n] += av * br[n];
+  using V = Vector<T>;
+  using v_t = typename V::type;
+  constexpr int W = V::width;
+  if constexpr (NV > 0) {
+    v_t acc[MR][NV];
+#pragma GCC unroll 16
+    for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 16
+      for (int v = 0; v < NV; ++v) acc[m][v] = v_t{};
+    for (int s = 0; s < samples; ++s) {
+      const T* ar = a.base + s * a.sample_stride + m0;
+      const T* br = b.base + s * b.sample_stride + n0;
+      for (int t = 0; t < a.per_sample; ++t, ar += a.row_stride, br += b.row_stride) {
+        v_t bv[NV];
+#pragma GCC unroll 16
+        for (int v = 0; v < NV; ++v) bv[v] = V::load(br + v * W);
+#pragma GCC unroll 16
+        for (int m = 0; m < MR; ++m) {
+          const T av = ar[m];
+#pragma GCC unroll 16
+          for (int v = 0; v < NV; ++v) acc[m][v] += av * bv[v];
+        }
       }
     }
+#pragma GCC unroll 16
+    for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 16
+      for (int v = 0; v < NV; ++v) {
+        T* gp = g + static_cast<std::ptrdiff_t>(m0 + m) * N + n0 + v * W;
+        V::store(gp, V::load(gp) + acc[m][v]);
+      }
+  } else {
+    T acc[MR][NR] = {};
+    for (int s = 0; s < samples; ++s) {
+      const T* ar = a.base + s * a.sample_stride + m0;
+      const T* br = b.base + s * b.sample_stride + n0;
+      for (int t = 0; t < a.per_sample; ++t, ar += a.row_stride, br += b.row_stride)
+        for (int m = 0; m < MR; ++m)
+          for (int n = 0; n < NR; ++n) acc[m][n] += ar[m] * br[n];
+    }
+    for (int m = 0; m < MR; ++m)
+      for (int n = 0; n < NR; ++n) g[static_cast<std::ptrdiff_t>(m0 + m) * N + n0 + n] += acc[m][n];
   }
-#pragma GCC unroll 64
-  for (int m = 0; m < MR; ++m)
-#pragma GCC unroll 64
-    for (int n = 0; n < NR; ++n) g[static_cast<std::ptrdiff_t>(m0 + m) * N + n0 + n] += acc[m][n];
 }
 
-template <class T, int M, int N, int NR>
+template <class T, int M, int N, int NV, int NR>
 inline void outer_columns(const RowMap<const T>& a, const RowMap<const T>& b, int samples, int n0, T* g) noexcept {
   int m = 0;
-  for (; m + tile_rows <= M; m += tile_rows) outer_tile<T, M, N, tile_rows, NR>(a, b, samples, m, n0, g);
-  for (; m < M; ++m) outer_tile<T, M, N, 1, NR>(a, b, samples, m, n0, g);
+  for (; m + tile_rows <= M; m += tile_rows) outer_tile<T, M, N, tile_rows, NV, NR>(a, b, samples, m, n0, g);
+  for (; m < M; ++m) outer_tile<T, M, N, 1, NV, NR>(a, b, samples, m, n0, g);
 }
 }  // namespace kernel_detail
 
@@ -140,10 +206,14 @@ inline void outer_columns(const RowMap<const T>& a, const RowMap<const T>& b, in
 // A rows hold M values, B rows N values (a and b share per_sample).
 template <class T, int M, int N>
 inline void outer_sum(const RowMap<const T>& a, const RowMap<const T>& b, int samples, T* g) noexcept {
-  constexpr int NR = kernel_detail::tile_columns<T>;
-  constexpr int full = N / NR;
-  for (int j = 0; j < full; ++j) kernel_detail::outer_columns<T, M, N, NR>(a, b, samples, j * NR, g);
-  if constexpr (N % NR != 0) kernel_detail::outer_columns<T, M, N, N % NR>(a, b, samples, full * NR, g);
+  using namespace kernel_detail;
+  constexpr int W = Vector<T>::width;
+  constexpr int vectors = N / W;
+  constexpr int pairs = vectors / tile_vectors;
+  for (int j = 0; j < pairs; ++j) outer_columns<T, M, N, tile_vectors, 0>(a, b, samples, j * tile_vectors * W, g);
+  if constexpr (vectors % tile_vectors != 0)
+    outer_columns<T, M, N, vectors % tile_vectors, 0>(a, b, samples, pairs * tile_vectors * W, g);
+  if constexpr (N % W != 0) outer_columns<T, M, N, 0, N % W>(a, b, samples, vectors * W, g);
 }
 
 }  // namespace hallucinate::train
