@@ -91,34 +91,40 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
   };
   std::vector<TableSpot> tables;
 
+  // A table that does not fit is redrawn (new size) a few times before giving up, so small
+  // rooms still get the tables their mix asks for.
   auto table = [&](const char* mode) {
-    const bool pedestal = r.chance(m.pedestal_table_probability);
-    const TableSize t = random_table(r, pedestal);
-    std::string variant = std::string(pedestal ? "pedestal_" : "four_legs_") + mode;
-    Pose2D placed{};
-    auto make = [&](Pose2D p, bool build) {
-      if (build) {
-        add_table(s, p, t, variant);
-        placed = p;
-      }
-      return table_obb(p, t);
-    };
-    int box = -1;
-    const std::string md = mode;
-    if (md == "parallel") {
-      box = place.against_wall(0.5 * t.width, 0.5 * t.length, make, 0.3);
-    } else if (md == "perpendicular") {
-      // Long axis along the wall normal: turn the table a quarter and push its end to the wall.
-      auto turned = [&](Pose2D p, bool build) {
-        const Vec2 in = rotate({0, 1}, p.yaw);
-        const Pose2D q{p.x + (0.5 * t.length - 0.5 * t.width) * in.x, p.y + (0.5 * t.length - 0.5 * t.width) * in.y, p.yaw + pi / 2};
-        return make(q, build);
+    for (int redraw = 0; redraw < 5; ++redraw) {
+      const bool pedestal = r.chance(m.pedestal_table_probability);
+      const TableSize t = random_table(r, pedestal);
+      std::string variant = std::string(pedestal ? "pedestal_" : "four_legs_") + mode;
+      Pose2D placed{};
+      auto make = [&](Pose2D p, bool build) {
+        if (build) {
+          add_table(s, p, t, variant);
+          placed = p;
+        }
+        return table_obb(p, t);
       };
-      box = place.against_wall(0.5 * t.width, 0.5 * t.width, turned, 0.3);
-    } else {
-      box = place.free_standing(0.8, make);
+      int box = -1;
+      const std::string md = mode;
+      if (md == "parallel") {
+        box = place.against_wall(0.5 * t.width, 0.5 * t.length, make, 0.3);
+      } else if (md == "perpendicular") {
+        // Long axis along the wall normal: turn the table a quarter and push its end to the wall.
+        auto turned = [&](Pose2D p, bool build) {
+          const Vec2 in = rotate({0, 1}, p.yaw);
+          const double shift = 0.5 * t.length - 0.5 * t.width;
+          return make({p.x + shift * in.x, p.y + shift * in.y, p.yaw + pi / 2}, build);
+        };
+        box = place.against_wall(0.5 * t.width, 0.5 * t.width, turned, 0.3);
+      } else {
+        box = place.free_standing(0.8, make);
+      }
+      if (box < 0) continue;
+      if (!pedestal) tables.push_back({box, placed, t});
+      return;
     }
-    if (box >= 0 && !pedestal) tables.push_back({box, placed, t});
   };
   for (int k = draw(r, m.tables_parallel); k > 0; --k) table("parallel");
   for (int k = draw(r, m.tables_perpendicular); k > 0; --k) table("perpendicular");
