@@ -30,6 +30,7 @@ endfunction()
 hallucinate_test(parity_test core/parity_test.cpp)
 hallucinate_test(loader_test core/loader_test.cpp)
 hallucinate_test(spec_test core/spec_test.cpp)
+hallucinate_test(gamma_no_pow_test core/gamma_no_pow_test.cpp)
 
 # No heap allocation in infer: a counting operator new, and Eigen's own guard.
 hallucinate_test(no_allocation_test core/no_allocation_test.cpp)

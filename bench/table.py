@@ -1,0 +1,40 @@
+#!/usr/bin/env python3
+"""Turns a Google Benchmark JSON file of hallucinate_bench into the markdown table of bench/README.md:
+median of the repetitions, and the ratios the performance issue asks for, all from the same run."""
+import json
+import sys
+
+
+def main(path):
+    with open(path) as f:
+        run = json.load(f)
+    rows = {}
+    for b in run["benchmarks"]:
+        if b.get("aggregate_name", "median") != "median":
+            continue
+        rows[b["run_name"]] = b
+    ctx = run["context"]
+    print(f"Run on {ctx.get('host_name', '?')}, {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, "
+          f"{ctx.get('date')}; medians of {next(iter(rows.values())).get('repetitions', 1)} repetitions, CPU time.\n")
+    print("| benchmark | label | time per iteration (us) | GFLOP/s | efficiency (of measured peak) |")
+    print("|---|---|---|---|---|")
+    for name, b in rows.items():
+        gflops = b.get("GFLOPs")
+        eff = b.get("efficiency")
+        print(f"| {name} | {b.get('label', '')} | {b['cpu_time']:.1f} | "
+              f"{'' if gflops is None else f'{gflops:.1f}'} | {'' if eff is None else f'{eff:.3f}'} |")
+    single = rows.get("BM_SingleScan/0")
+    torch1 = rows.get("BM_Libtorch/1")
+    ring = rows.get("BM_Ring360")
+    print()
+    if single and torch1:
+        print(f"- libtorch batch 1 / hallucinate single scan: **{torch1['cpu_time'] / single['cpu_time']:.1f}x**")
+    if single and ring:
+        print(f"- 360 deg ring (720 beams, front end) / single scan: **{ring['cpu_time'] / single['cpu_time']:.2f}x**")
+    if single:
+        print(f"- single-scan efficiency: **{single['efficiency']:.3f}** of the measured FMA peak "
+              f"({single.get('peak_GFLOPs', 0):.0f} GFLOP/s)")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
