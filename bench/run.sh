@@ -6,8 +6,9 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/install-deps.sh" libtorch-dev libopenblas0-pthread
 build=${HALLUCINATE_BENCH_DIR:-$root/build/bench}
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DHALLUCINATE_BUILD_BENCHMARKS=ON > "$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log"; exit 1; }
+mkdir -p "$build"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DHALLUCINATE_BUILD_BENCHMARKS=ON > "$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" --target hallucinate_bench
 # libtorch takes its BLAS from the libblas.so.3 alternative; OpenBLAS is its fastest setting here
 # with one thread.
