@@ -28,6 +28,16 @@ function(hallucinate_test name)
 endfunction()
 
 hallucinate_test(parity_test core/parity_test.cpp)
+# The same parity on the other kernel paths: the widest vectors this machine has (-march=native, the
+# benchmarks' flags), and the reuse kernel forced on for every layer it can take.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native HALLUCINATE_HAS_MARCH_NATIVE)
+if(HALLUCINATE_HAS_MARCH_NATIVE)
+  hallucinate_test(parity_test_native core/parity_test.cpp)
+  target_compile_options(parity_test_native PRIVATE -march=native)
+endif()
+hallucinate_test(parity_test_reuse_kernel core/parity_test.cpp)
+target_compile_definitions(parity_test_reuse_kernel PRIVATE HALLUCINATE_REUSE_MAX_VECTORS=64)
 hallucinate_test(loader_test core/loader_test.cpp)
 hallucinate_test(spec_test core/spec_test.cpp)
 hallucinate_test(gamma_no_pow_test core/gamma_no_pow_test.cpp)

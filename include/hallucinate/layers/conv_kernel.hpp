@@ -21,6 +21,10 @@ struct Phase {
 
 namespace kernel {
 
+#ifndef HALLUCINATE_REUSE_MAX_VECTORS
+#define HALLUCINATE_REUSE_MAX_VECTORS 1
+#endif
+
 struct Blocking {
   int positions = 1, vectors = 1;  // TB, OB
 };
@@ -88,12 +92,69 @@ HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, 
   }
 }
 
+// Few output vectors (OB = 1 or 2, e.g. 16 or 32 channels in AVX-512): the block kernel would
+// broadcast each input once per tap and so be load-bound. Here every input row of the block is
+// broadcast once and feeds all the (position, tap) pairs that read it; the taps' weights stay in
+// registers.
+template <class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
+HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, T* y, const T* add) noexcept {
+  using V = simd::vec<T>;
+  constexpr int W = simd::lanes<T>, In = L::in_channels, Out = L::out_channels, S = L::in_step;
+  constexpr Phase ph = L::phase(P);
+  constexpr int low = ph.offset[0] < ph.offset[ph.taps - 1] ? ph.offset[0] : ph.offset[ph.taps - 1];
+  constexpr int high = ph.offset[0] > ph.offset[ph.taps - 1] ? ph.offset[0] : ph.offset[ph.taps - 1];
+  V acc[TB][OB];
+  for (int v = 0; v < OB; ++v) {
+    const V b = simd::load(layer.bias.data() + (v0 + v) * W);
+    for (int j = 0; j < TB; ++j) acc[j][v] = b;
+  }
+  const T* xr = x + u0 * S * In;
+  for (int i = 0; i < In; ++i) {
+    V w[Phase::max_taps][OB];
+#pragma GCC unroll 32
+    for (int q = 0; q < ph.taps; ++q)
+#pragma GCC unroll 8
+      for (int v = 0; v < OB; ++v) w[q][v] = simd::load(layer.weight.data() + (ph.tap[q] * In + i) * Out + (v0 + v) * W);
+#pragma GCC unroll 64
+    for (int r = low; r <= (TB - 1) * S + high; ++r) {
+      const V xb = simd::broadcast(xr[r * In + i]);
+#pragma GCC unroll 32
+      for (int q = 0; q < ph.taps; ++q) {
+        const int d = r - ph.offset[q];  // a constant once unrolled: no branch survives
+        if (d >= 0 && d % S == 0 && d / S < TB)
+#pragma GCC unroll 8
+          for (int v = 0; v < OB; ++v) acc[d / S][v] += xb * w[q][v];
+      }
+    }
+  }
+  for (int j = 0; j < TB; ++j) {
+    const int t = ph.first + L::out_step * (u0 + j);
+    for (int v = 0; v < OB; ++v) {
+      V r = acc[j][v];
+      if constexpr (Relu) r = simd::relu<T>(r);
+      if constexpr (Skip) r += simd::load(add + t * Out + (v0 + v) * W);
+      simd::store(y + t * Out + (v0 + v) * W, r);
+    }
+  }
+}
+
 template <class L, int P, bool Relu, bool Skip, class T>
 HALLUCINATE_INLINE void run_phase(const L& layer, const T* x, T* y, const T* add) noexcept {
   constexpr Phase ph = L::phase(P);
   constexpr int out_vectors = L::out_channels / simd::lanes<T>;
   constexpr Blocking b = choose_blocking(ph.count, out_vectors, simd::registers);
   constexpr int full = ph.count / b.positions, tail = ph.count % b.positions;
+  constexpr int ob = out_vectors % 2 == 0 ? 2 : 1;  // reuse kernel: taps x OB weights live in registers
+  constexpr int reuse_tb_max = (simd::registers - 2 - ph.taps * ob) / ob;
+  constexpr int reuse_tb = reuse_tb_max < 16 ? reuse_tb_max : 16;
+  if constexpr (out_vectors <= HALLUCINATE_REUSE_MAX_VECTORS && ph.taps > 1 && reuse_tb >= 4) {
+    constexpr int n = ph.count / reuse_tb, rest = ph.count % reuse_tb;
+    for (int v0 = 0; v0 < out_vectors; v0 += ob) {
+      for (int k = 0; k < n; ++k) block_reuse<L, P, reuse_tb, ob, Relu, Skip>(layer, k * reuse_tb, v0, x, y, add);
+      if constexpr (rest > 0) block_reuse<L, P, rest, ob, Relu, Skip>(layer, n * reuse_tb, v0, x, y, add);
+    }
+    return;
+  }
   for (int v0 = 0; v0 < out_vectors; v0 += b.vectors) {
     for (int n = 0; n < full; ++n) block<L, P, b.positions, b.vectors, Relu, Skip>(layer, n * b.positions, v0, x, y, add);
     if constexpr (tail > 0) block<L, P, tail, b.vectors, Relu, Skip>(layer, full * b.positions, v0, x, y, add);
