@@ -74,5 +74,5 @@ void train_step(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(train_step)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(train_epoch, DefaultSpec)->Name("train_epoch/config0")->Arg(2)->Iterations(2)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK_TEMPLATE(train_epoch, DefaultSpec)->Name("train_epoch/config0")->Arg(1)->Arg(2)->Iterations(2)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kSecond);
 BENCHMARK_MAIN();

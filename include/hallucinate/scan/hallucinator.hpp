@@ -27,7 +27,8 @@ struct Options {
   Sanitising sanitising = Sanitising::rep117();
   Fusion fusion = Fusion::conservative;
   InvalidBeams invalid_beams = InvalidBeams::keep_input;
-  int overlap = -1;                        // beams neighbouring windows share; -1: half a window
+  int overlap = -1;                        // beams neighbouring windows share at least; -1: half a window
+  bool align_windows = true;               // window starts on multiples of the network's total stride
   double model_increment = 0.5 * degrees;  // the training resolution
   bool ring = false;                       // merge into a 360 degree ring that wraps around
   double ring_start = -pi;                 // [rad] robot-frame angle of ring beam 0
@@ -73,7 +74,7 @@ class Hallucinator {
   };
 
   // The network must outlive this object; it may be loaded before or after configure().
-  explicit Hallucinator(const Net& net) noexcept : net_(&net) {}
+  explicit Hallucinator(const Net& network_weights) noexcept : net_(&network_weights) {}
 
   // One laser, its own field of view (a sector; options.ring for a 360 degree laser).
   Status configure(const ScanGeometry& geometry, const Options& options = Options{}) noexcept {
@@ -113,7 +114,7 @@ class Hallucinator {
                            "the model grid needs %d beams at %.3f deg, more than the capacity MaxBeams = %d",
                            grid_.beams, m / degrees, MaxBeams);
     const int overlap = options.overlap < 0 ? window_beams / 2 : options.overlap;
-    if (!(s = windows_.plan(grid_.beams, options.ring, overlap))) return s;
+    if (!(s = windows_.plan(grid_.beams, options.ring, overlap, options.align_windows ? total_stride() : 1))) return s;
 
     for (int j = 0; j < grid_.beams; ++j) covered_[at(j)] = false;
     for (int l = 0; l < count; ++l) {
@@ -164,6 +165,13 @@ class Hallucinator {
 
  private:
   static constexpr std::size_t at(int i) noexcept { return static_cast<std::size_t>(i); }
+  // The encoder's stride product (16 for 4 layers of stride 2): the network's output pattern repeats
+  // when its input shifts by this many beams, and only then.
+  static constexpr int total_stride() noexcept {
+    int s = 1;
+    for (int l = 0; l < Spec::depth; ++l) s *= Spec::stride;
+    return s;
+  }
   int wrap(int j) const noexcept { return j < grid_.beams ? j : j - grid_.beams; }
 
   Status check(const Laser* lasers, int count, const Options& o) const noexcept {

@@ -31,7 +31,6 @@ struct SanitiseCounts {
 
   int total() const noexcept { return valid + too_far + too_close + invalid + sentinel; }
   void add(BeamState s) noexcept {
-    // Branch-free increments would need an array; five counters read better at the call site.
     valid += s == BeamState::valid;
     too_far += s == BeamState::too_far;
     too_close += s == BeamState::too_close;
@@ -110,12 +109,12 @@ BeamState sanitise_beam(R r, const Sanitising& s, double range_min, double range
     scaled = far;
     return BeamState::sentinel;
   }
-  const bool below = d == -INFINITY || (s.range_limits && d < range_min);
+  const bool below = (std::isinf(d) && d < 0.0) || (s.range_limits && d < range_min);
   if (below) {
     scaled = s.below_range_min == Reading::too_close ? near : far;
     return BeamState::too_close;
   }
-  if (d == INFINITY || (s.range_limits && d >= range_max)) {
+  if ((std::isinf(d) && d > 0.0) || (s.range_limits && d >= range_max)) {
     scaled = far;
     return BeamState::too_far;
   }

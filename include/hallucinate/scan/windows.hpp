@@ -17,11 +17,14 @@ struct WindowPlan {
   int grid_beams = 0;   // M, the beams the windows cover
   int overlap = 0;      // the requested overlap; actual overlaps are at least this
   bool ring = false;
+  bool aligned = false;  // starts on the lattice
   std::array<int, MaxBeams> start{};           // first grid beam of each window (a ring wraps)
   std::array<T, N> weight{};                   // blend weight of window beam t, > 0 everywhere
   std::array<T, MaxBeams> inverse_weight_sum{};  // 1 / (sum of the weights landing on grid beam j)
 
-  Status plan(int beams, bool wraps, int requested_overlap) noexcept {
+  // `lattice` > 1 puts window starts on its multiples where the overlap allows: a strided network
+  // is shift-equivariant only by its total stride, so windows in phase agree where they overlap.
+  Status plan(int beams, bool wraps, int requested_overlap, int lattice = 1) noexcept {
     if (beams < N)
       return Status::error(StatusCode::bad_argument,
                            "the scan spans %d beams at the model's resolution, fewer than one window of %d: "
@@ -33,17 +36,30 @@ struct WindowPlan {
     if (requested_overlap < 0 || requested_overlap >= N)
       return Status::error(StatusCode::bad_argument, "window overlap %d beams: must be in [0, %d)",
                            requested_overlap, N);
+    if (lattice < 1) return Status::error(StatusCode::bad_argument, "window lattice %d: must be >= 1", lattice);
     grid_beams = beams;
     ring = wraps;
     overlap = requested_overlap;
     const int stride = N - overlap;
+    const int steps = stride / lattice;  // lattice units per window step; 0: the lattice is too coarse
+    aligned = lattice > 1 && steps > 0 && (!ring || beams % lattice == 0);
     if (ring) {
       // As many windows as the stride needs, spread evenly round the ring (the last continues into the first).
-      count = (beams + stride - 1) / stride;
-      for (int w = 0; w < count; ++w) start[idx(w)] = static_cast<int>((static_cast<long long>(w) * beams) / count);
+      const int units = aligned ? beams / lattice : beams;
+      const int step = aligned ? steps : stride;
+      const int unit = aligned ? lattice : 1;
+      count = (units + step - 1) / step;
+      for (int w = 0; w < count; ++w)
+        start[idx(w)] = unit * static_cast<int>((static_cast<long long>(w) * units) / count);
     } else if (beams == N) {
       count = 1;
       start[0] = 0;
+    } else if (aligned) {
+      // On the lattice from beam 0; the last window ends at the last beam, wherever that falls.
+      const int span = beams - N, step = steps * lattice;
+      count = 1 + (span + step - 1) / step;
+      for (int w = 0; w < count - 1; ++w) start[idx(w)] = w * step;
+      start[idx(count - 1)] = span;
     } else {
       // First window at beam 0, last ending at the last beam, the others evenly between.
       const int span = beams - N;

@@ -29,12 +29,18 @@ struct Adam {
     const T b1 = static_cast<T>(beta1), b2 = static_cast<T>(beta2);
     const T one_b1 = static_cast<T>(1.0 - beta1), one_b2 = static_cast<T>(1.0 - beta2);
     const T e = static_cast<T>(eps);
+    // Separate arrays, never aliased: said so, so that the loop vectorises.
+    T* __restrict pp = params;
+    const T* __restrict gp = grad;
+    T* __restrict mp = m.data();
+    T* __restrict vp = v.data();
     for (std::size_t i = begin; i < end; ++i) {
-      const T g = grad[i];
-      m[i] = m[i] * b1 + g * one_b1;
-      v[i] = v[i] * b2 + one_b2 * g * g;
-      const T denom = std::sqrt(v[i]) / bc2_sqrt + e;
-      params[i] -= step_size * (m[i] / denom);
+      const T g = gp[i];
+      const T mi = mp[i] * b1 + g * one_b1;
+      const T vi = vp[i] * b2 + one_b2 * g * g;
+      mp[i] = mi;
+      vp[i] = vi;
+      pp[i] -= step_size * (mi / (std::sqrt(vi) / bc2_sqrt + e));
     }
   }
 };

@@ -111,17 +111,18 @@ class Backprop {
   // Reduction slots: per layer mean, variance, sum dh, sum dh * xhat; then the loss.
   static constexpr int reductions = 4 * L + 1;
 
+  struct Stats {
+    std::vector<double> mean;
+    std::vector<T> scale, shift, invstd;  // h = z * scale + shift
+  };
   struct Work {
     int begin = 0, count = 0;
+    Stats stats[L];  // the batch statistics, the same on every thread
     Rows<T> x[L];   // x[l]: input of layer l (x[0] the scan), zero margins for Conv1d windows
     Rows<T> z[L];   // z[l]: layer l's convolution output, before BatchNorm (margins: ConvTranspose1d)
     Rows<T> dx[L];  // dx[l]: d loss / d x[l]
     Rows<T> dz[L];  // dz[l]: d loss / d z[l] (margins zero: read by ConvTranspose1d windows)
-    std::vector<T> yhat, target, grad;
-  };
-  struct Stats {
-    std::vector<double> mean, var;
-    std::vector<T> scale, shift, invstd;  // h = z * scale + shift
+    std::vector<T> yhat, target, log_error, grad;
   };
 
   void allocate(Work& w, int share) {
@@ -132,14 +133,14 @@ class Backprop {
       w.dx[l].resize(share, G::in_rows, G::in, G::in_left);
       w.z[l].resize(share, G::out_rows, G::out, G::out_left);
       w.dz[l].resize(share, G::out_rows, G::out, G::out_left);
-      stats_[l].mean.assign(G::out, 0.0);
-      stats_[l].var.assign(G::out, 0.0);
-      stats_[l].scale.assign(G::out, T(0));
-      stats_[l].shift.assign(G::out, T(0));
-      stats_[l].invstd.assign(G::out, T(0));
+      w.stats[l].mean.assign(G::out, 0.0);
+      w.stats[l].scale.assign(G::out, T(0));
+      w.stats[l].shift.assign(G::out, T(0));
+      w.stats[l].invstd.assign(G::out, T(0));
     });
     w.yhat.assign(static_cast<std::size_t>(share) * beams, T(0));
     w.target.assign(static_cast<std::size_t>(share) * beams, T(0));
+    w.log_error.assign(static_cast<std::size_t>(share) * beams, T(0));
     w.grad.assign(layout::total(), T(0));
   }
 
@@ -172,6 +173,8 @@ class Backprop {
       work_[t].count = batch * (t + 1) / threads - work_[t].begin;
     }
     pool_.run([&](int t) { job(t, fill, update); });
+    // After an optimiser step the next forward pass rebuilds the transposed weights.
+    transposed_stale_ = update != nullptr;
   }
 
   void job(int t, const Filler& fill, std::function<void(int, std::size_t, std::size_t)>* update) {
@@ -191,15 +194,7 @@ class Backprop {
       for (int u = 1; u < pool_.size(); ++u) sum += work_[u].grad[i];
       gradient_[i] = sum;
     }
-    if (update) {
-      (*update)(t, begin, end);
-      pool_.barrier();
-      // Each thread rebuilds the transposed weights of some layers.
-      int index = 0;
-      for_each_layer<S>([&](auto li) {
-        if (index++ % pool_.size() == t) transpose<decltype(li)::value>();
-      });
-    }
+    if (update) (*update)(t, begin, end);
   }
 
   template <int... l>
@@ -236,7 +231,7 @@ class Backprop {
     batch_statistics<l>(w, t);
     if constexpr (l + 1 < L) {
       Rows<T>& next = w.x[l + 1];
-      const Stats& st = stats_[l];
+      const Stats& st = w.stats[l];
       for (int b = 0; b < w.count; ++b)
         for (int r = 0; r < G::length_out; ++r) {
           const T* zr = z.row(b, r);
@@ -253,63 +248,73 @@ class Backprop {
     }
   }
 
-  // Mean and biased variance over the whole batch (two passes, double sums), the running statistics.
+  // Mean and biased variance over the whole batch (sums of z - k and (z - k)^2 in double, one
+  // meeting point per layer; k, the running mean, is close to the batch mean, so the variance
+  // E[(z - k)^2] - (E[z] - k)^2 loses no precision to cancellation), then the running statistics. Every thread derives the same numbers from the same
+  // sums; thread 0 alone moves the running statistics.
   template <int l>
   void batch_statistics(Work& w, int t) {
     using G = Geometry<S, l>;
     constexpr int Out = G::out;
     Rows<T>& z = w.z[l];
-    Stats& st = stats_[l];
+    Stats& st = w.stats[l];
     double* s = slot(t, 4 * l);
-    for (int o = 0; o < Out; ++o) s[o] = 0.0;
-    for (int b = 0; b < w.count; ++b)
-      for (int r = 0; r < G::length_out; ++r) {
-        const T* zr = z.row(b, r);
-        for (int o = 0; o < Out; ++o) s[o] += zr[o];
-      }
-    pool_.barrier();
-    const double n = static_cast<double>(batch_) * G::length_out;
-    double mean[Out];
-    combine(4 * l, Out, mean);
-    for (int o = 0; o < Out; ++o) mean[o] /= n;
     double* q = slot(t, 4 * l + 1);
-    for (int o = 0; o < Out; ++o) q[o] = 0.0;
-    for (int b = 0; b < w.count; ++b)
+    double shift[Out];
+    for (int o = 0; o < Out; ++o) {
+      s[o] = q[o] = 0.0;
+      shift[o] = p_.mean(l)[o];  // read before thread 0 moves it (after the barrier below)
+    }
+    // Local sums per sample (no aliasing, so the loop vectorises), then across samples.
+    for (int b = 0; b < w.count; ++b) {
+      double ps[Out] = {}, pq[Out] = {};
       for (int r = 0; r < G::length_out; ++r) {
         const T* zr = z.row(b, r);
         for (int o = 0; o < Out; ++o) {
-          const double d = static_cast<double>(zr[o]) - mean[o];
-          q[o] += d * d;
+          const double v = static_cast<double>(zr[o]) - shift[o];
+          ps[o] += v;
+          pq[o] += v * v;
         }
       }
+      for (int o = 0; o < Out; ++o) {
+        s[o] += ps[o];
+        q[o] += pq[o];
+      }
+    }
+    // Meanwhile one thread rebuilds this layer's transposed weights for the coming backward pass.
+    if (l % pool_.size() == t && transposed_stale_) transpose<l>();
     pool_.barrier();
-    double var[Out];
+    const double n = static_cast<double>(batch_) * G::length_out;
+    double mean[Out], var[Out];
+    combine(4 * l, Out, mean);
     combine(4 * l + 1, Out, var);
-    for (int o = 0; o < Out; ++o) var[o] /= n;
+    const T* gamma = p_.bn_weight(l);
+    const T* beta = p_.bn_bias(l);
+    for (int o = 0; o < Out; ++o) {
+      const double centred = mean[o] / n;  // E[z] - k
+      mean[o] = centred + shift[o];
+      var[o] = std::max(0.0, var[o] / n - centred * centred);
+      const double invstd = 1.0 / std::sqrt(var[o] + eps_);
+      st.mean[o] = mean[o];
+      st.invstd[o] = static_cast<T>(invstd);
+      st.scale[o] = static_cast<T>(gamma[o] * invstd);
+      st.shift[o] = static_cast<T>(beta[o] - mean[o] * gamma[o] * invstd);
+    }
     if (t == 0) {
-      const T* gamma = p_.bn_weight(l);
-      const T* beta = p_.bn_bias(l);
       T* rm = p_.mean(l);
       T* rv = p_.var(l);
       for (int o = 0; o < Out; ++o) {
-        const double invstd = 1.0 / std::sqrt(var[o] + eps_);
-        st.mean[o] = mean[o];
-        st.var[o] = var[o];
-        st.invstd[o] = static_cast<T>(invstd);
-        st.scale[o] = static_cast<T>(gamma[o] * invstd);
-        st.shift[o] = static_cast<T>(beta[o] - mean[o] * gamma[o] * invstd);
         rm[o] = static_cast<T>((1.0 - momentum) * rm[o] + momentum * mean[o]);
         rv[o] = static_cast<T>((1.0 - momentum) * rv[o] + momentum * var[o] * n / (n - 1.0));
       }
       if (l == L - 1) ++p_.batches_tracked;
     }
-    pool_.barrier();
   }
 
   // Last layer's output: ReLU, clamp(max = 1), ^gamma; then the batch RMSLE on scaled values.
   void head(Work& w, int t) {
     constexpr int l = L - 1;
-    const Stats& st = stats_[l];
+    const Stats& st = w.stats[l];
     double* s = slot(t, 4 * L);
     double sum = 0.0;
     for (int b = 0; b < w.count; ++b)
@@ -321,6 +326,7 @@ class Backprop {
         const std::size_t i = static_cast<std::size_t>(b) * beams + r;
         w.yhat[i] = yhat;
         const T d = std::log(yhat + T(1)) - std::log(w.target[i] + T(1));
+        w.log_error[i] = d;
         sum += static_cast<double>(d) * d;
       }
     s[0] = sum;
@@ -336,7 +342,7 @@ class Backprop {
     if (!(h > T(0)) || h > T(1)) return T(0);
     const std::size_t i = static_cast<std::size_t>(b) * beams + r;
     const T yhat = w.yhat[i];
-    const T d = std::log(yhat + T(1)) - std::log(w.target[i] + T(1));
+    const T d = w.log_error[i];
     const T dyhat = static_cast<T>(d / (static_cast<double>(batch_) * beams * loss_)) / (yhat + T(1));
     return dyhat * gamma_slope<typename S::gamma>(h);
   }
@@ -345,7 +351,7 @@ class Backprop {
   void backward(Work& w, int t) {
     using G = Geometry<S, l>;
     constexpr int K = G::kernel, Sd = G::stride, P = G::padding, In = G::in, Out = G::out;
-    const Stats& st = stats_[l];
+    const Stats& st = w.stats[l];
     Rows<T>& z = w.z[l];
     Rows<T>& dz = w.dz[l];
     // A decoder output with a skip: the gradient also flows into the encoder output it was added to.
@@ -367,30 +373,32 @@ class Backprop {
         if constexpr (!Geometry<S, j>::transposed && j > 0) std::fill(w.dx[j].values.begin(), w.dx[j].values.end(), T(0));
       });
     }
-    auto dh = [&](int b, int r, int o, T zv) -> T {
-      const T h = zv * st.scale[o] + st.shift[o];
-      if constexpr (l == L - 1) {
-        return head_gradient(w, b, r, h);
-      } else {
-        return h > T(0) ? w.dx[l + 1].row(b, r)[o] : T(0);
-      }
-    };
     // BatchNorm backward: needs sum(dh) and sum(dh * xhat) over the whole batch.
     double* s1 = slot(t, 4 * l + 2);
     double* s2 = slot(t, 4 * l + 3);
     for (int o = 0; o < Out; ++o) s1[o] = s2[o] = 0.0;
-    for (int b = 0; b < w.count; ++b)
+    for (int b = 0; b < w.count; ++b) {
+      double p1[Out] = {}, p2[Out] = {};
       for (int r = 0; r < G::length_out; ++r) {
         const T* zr = z.row(b, r);
-        T* dzr = dz.row(b, r);
+        T* dzr = dz.row(b, r);  // holds dh until the BatchNorm gradient overwrites it below
+        if constexpr (l == L - 1) {
+          for (int o = 0; o < Out; ++o) dzr[o] = head_gradient(w, b, r, zr[o] * st.scale[o] + st.shift[o]);
+        } else {
+          const T* dr = w.dx[l + 1].row(b, r);
+          for (int o = 0; o < Out; ++o) dzr[o] = zr[o] * st.scale[o] + st.shift[o] > T(0) ? dr[o] : T(0);
+        }
         for (int o = 0; o < Out; ++o) {
-          const T g = dh(b, r, o, zr[o]);
-          dzr[o] = g;  // kept: dh, overwritten by dz below
           const double xhat = (static_cast<double>(zr[o]) - st.mean[o]) * st.invstd[o];
-          s1[o] += g;
-          s2[o] += g * xhat;
+          p1[o] += dzr[o];
+          p2[o] += dzr[o] * xhat;
         }
       }
+      for (int o = 0; o < Out; ++o) {
+        s1[o] += p1[o];
+        s2[o] += p2[o];
+      }
+    }
     pool_.barrier();
     double sum_dh[Out], sum_dh_xhat[Out];
     combine(4 * l + 2, Out, sum_dh);
@@ -469,7 +477,7 @@ class Backprop {
   int batch_ = 0;
   double loss_ = 0.0;
   std::vector<Work> work_;
-  Stats stats_[L];
+  bool transposed_stale_ = false;
   std::vector<T> gradient_;
   std::vector<double> sums_;
   std::vector<std::vector<T>> transposed_;

@@ -48,23 +48,34 @@ class WorkerPool {
     wait_until([&] { return done_.load(std::memory_order_acquire) == size_ - 1; });
   }
 
-  // Inside a job: returns once every thread of the team has arrived.
-  void barrier() noexcept {
+  // Inside a job: returns once every thread of the team has arrived. A waiter spins for a few
+  // microseconds (the usual case on an idle machine), then sleeps, so that on a busy machine it
+  // hands its core to the thread it is waiting for instead of competing with it.
+  void barrier() {
     if (size_ == 1) return;
-    const unsigned phase = phase_.load(std::memory_order_acquire);
-    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == size_ - 1) {
-      arrived_.store(0, std::memory_order_relaxed);
-      phase_.store(phase + 1, std::memory_order_release);
-    } else {
-      wait_until([&] { return phase_.load(std::memory_order_acquire) != phase; });
+    const unsigned phase = phase_.load();
+    if (arrived_.fetch_add(1) == size_ - 1) {
+      arrived_.store(0);
+      phase_.store(phase + 1);
+      if (sleepers_.load() > 0) {
+        { std::lock_guard<std::mutex> lock(barrier_mutex_); }
+        barrier_wake_.notify_all();
+      }
+      return;
     }
+    for (int spin = 0; spin < 4000; ++spin)
+      if (phase_.load(std::memory_order_acquire) != phase) return;
+    std::unique_lock<std::mutex> lock(barrier_mutex_);
+    sleepers_.fetch_add(1);
+    barrier_wake_.wait(lock, [&] { return phase_.load() != phase; });
+    sleepers_.fetch_sub(1);
   }
 
  private:
   template <class Ready>
   static void wait_until(Ready&& ready) noexcept {
     for (int spin = 0; !ready(); ++spin)
-      if (spin > 2000) std::this_thread::yield();
+      if (spin > 4000) std::this_thread::yield();
   }
 
   void serve(int t) {
@@ -92,6 +103,9 @@ class WorkerPool {
   std::atomic<int> done_{0};
   std::atomic<int> arrived_{0};
   std::atomic<unsigned> phase_{0};
+  std::atomic<int> sleepers_{0};
+  std::mutex barrier_mutex_;
+  std::condition_variable barrier_wake_;
   const std::function<void(int)>* job_ = nullptr;
   bool stop_ = false;
 };

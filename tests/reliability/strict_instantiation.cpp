@@ -1,0 +1,42 @@
+// Compiled only by scripts/stages/10-werror.sh (not a test): instantiates the core's templates on
+// several specs and scalar types, so that strict warnings see the code a user's build would.
+#include <hallucinate/hallucinate.hpp>
+
+#include <memory>
+#include <ratio>
+
+using namespace hallucinate;
+
+template <class S>
+void use_network() {
+  using Net = Network<S>;
+  using T = typename S::scalar;
+  auto net = std::make_unique<Net>();
+  auto ws = std::make_unique<typename Net::Workspace>();
+  typename Net::Scan a{}, b{};
+  Eigen::Matrix<T, S::beams, 1> e = Eigen::Matrix<T, S::beams, 1>::Zero(), f;
+  net->infer(a, b, *ws);
+  net->hallucinate(a, b, *ws);
+  net->infer(e, f, *ws);
+  net->hallucinate(e, f, *ws);
+  net->infer(a.data(), b.data(), *ws);
+  net->hallucinate(a.data(), b.data(), *ws);
+  unsigned char bytes[16] = {};
+  (void)io::load_safetensors(bytes, sizeof bytes, *net);
+  (void)io::load_safetensors_file("/nonexistent", *net);
+}
+
+int main() {
+  use_network<DefaultSpec>();
+  use_network<PaperSpec<>>();
+  use_network<AuthorsSpec<Skip::none, std::ratio<1>>>();
+  use_network<AuthorsSpec<Skip::add, std::ratio<1, 2>, double>>();
+  use_network<PaperSpec<Skip::none, std::ratio<3, 4>, double>>();
+  io::SafetensorsView view;
+  unsigned char bytes[16] = {};
+  (void)view.open(bytes, sizeof bytes);
+  char value[32];
+  std::size_t length = 0;
+  (void)view.metadata("max_range", value, sizeof value, length);
+  return 0;
+}

@@ -1,0 +1,118 @@
+// Sanitising against REP 117 and the authors' training convention, beam by beam.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <hallucinate/scan/sanitise.hpp>
+
+using namespace hallucinate::scan;
+
+namespace {
+constexpr float inf = std::numeric_limits<float>::infinity();
+constexpr float not_a_number = std::numeric_limits<float>::quiet_NaN();
+
+struct Case {
+  float reading;
+  BeamState state;
+  float scaled;  // network input for s = 30 m
+};
+
+void check(const Sanitising& s, const Case& c) {
+  float scaled = -1.0f;
+  const BeamState st = sanitise_beam(c.reading, s, 0.05, 29.5, 1.0f / 30.0f, scaled);
+  INFO("reading " << c.reading);
+  CHECK(st == c.state);
+  CHECK(scaled == doctest::Approx(c.scaled).epsilon(1e-6));
+}
+}  // namespace
+
+TEST_CASE("REP 117 preset: range_min 0.05 m, range_max 29.5 m, s 30 m") {
+  const Sanitising s = Sanitising::rep117();
+  const Case cases[] = {
+      {not_a_number, BeamState::invalid, 1.0f},       // NaN: invalid, told "no return"
+      {inf, BeamState::too_far, 1.0f},       // +inf: no return within range
+      {-inf, BeamState::too_close, 0.0f},    // -inf: too close to measure
+      {29.5f, BeamState::too_far, 1.0f},     // at range_max: the driver's no-return encoding
+      {40.0f, BeamState::too_far, 1.0f},     // beyond range_max
+      {0.04f, BeamState::too_close, 0.0f},   // below range_min
+      {-1.0f, BeamState::too_close, 0.0f},   // negative
+      {0.05f, BeamState::valid, 0.05f / 30}, // exactly range_min is valid
+      {15.0f, BeamState::valid, 0.5f},
+      {29.4f, BeamState::valid, 29.4f / 30},
+  };
+  for (const Case& c : cases) check(s, c);
+}
+
+TEST_CASE("NaN as too close, -inf as no return: both are configurable") {
+  Sanitising s;
+  s.nan = Reading::too_close;
+  s.below_range_min = Reading::no_return;
+  check(s, {not_a_number, BeamState::invalid, 0.0f});
+  check(s, {-inf, BeamState::too_close, 1.0f});
+  check(s, {0.01f, BeamState::too_close, 1.0f});
+}
+
+TEST_CASE("authors' training preset: only NaN and +inf are replaced by s; finite values pass") {
+  const Sanitising s = Sanitising::authors_training();
+  check(s, {not_a_number, BeamState::invalid, 1.0f});
+  check(s, {inf, BeamState::too_far, 1.0f});
+  check(s, {-inf, BeamState::too_close, 0.0f});
+  // range limits are not applied: what the S300 logs held went in as it was, clamped to [0, s]
+  check(s, {29.7f, BeamState::valid, 29.7f / 30});
+  check(s, {0.01f, BeamState::valid, 0.01f / 30});
+  check(s, {45.0f, BeamState::valid, 1.0f});
+  check(s, {-2.0f, BeamState::valid, 0.0f});
+}
+
+TEST_CASE("named sentinels mean no return, within the tolerance and no further") {
+  Sanitising s;
+  s.no_return_at(81.91f).no_return_at(50.0f);
+  REQUIRE(s.check().ok());
+  float scaled = 0;
+  CHECK(sanitise_beam(81.91f, s, 0.0, 100.0, 1.0f / 30, scaled) == BeamState::sentinel);
+  CHECK(scaled == 1.0f);
+  CHECK(sanitise_beam(50.0004f, s, 0.0, 100.0, 1.0f / 30, scaled) == BeamState::sentinel);
+  CHECK(sanitise_beam(49.99f, s, 0.0, 100.0, 1.0f / 30, scaled) == BeamState::valid);
+  CHECK(sanitise_beam(81.8f, s, 0.0, 100.0, 1.0f / 30, scaled) == BeamState::valid);
+  // without naming them they are ordinary readings
+  CHECK(sanitise_beam(50.0f, Sanitising{}, 0.0, 100.0, 1.0f / 30, scaled) == BeamState::valid);
+}
+
+TEST_CASE("bad sanitising settings are one-line errors") {
+  Sanitising s;
+  for (int i = 0; i < Sanitising::max_sentinels + 1; ++i) s.no_return_at(float(i) + 10.0f);
+  CHECK(s.check().code() == hallucinate::StatusCode::bad_argument);
+  CHECK(std::string(s.check().message()).find("at most 8") != std::string::npos);
+  Sanitising t;
+  t.no_return_at(inf);
+  CHECK(!t.check().ok());
+  Sanitising u;
+  u.sentinel_tolerance = not_a_number;
+  CHECK(!u.check().ok());
+}
+
+TEST_CASE("a whole scan: counts add up, and no NaN or out-of-range value reaches the network input") {
+  const float readings[] = {not_a_number, inf, -inf, 0.0f, 1.0f, 29.5f, 81.91f, 3e38f, -3e38f, not_a_number, 2.0f, 1e-30f};
+  ScanGeometry g;
+  g.count = static_cast<int>(sizeof readings / sizeof readings[0]);
+  g.range_min = 0.02f;
+  g.range_max = 29.5f;
+  Sanitising s;
+  s.no_return_at(81.91f);
+  float scaled[12];
+  BeamState states[12];
+  const SanitiseCounts c = sanitise(readings, g, s, 30.0f, scaled, states);
+  CHECK(c.total() == g.count);
+  CHECK(c.invalid == 2);
+  CHECK(c.sentinel == 1);
+  CHECK(c.valid == 2);                   // 1.0 and 2.0
+  CHECK(c.too_far == 3);                 // +inf, 29.5, 3e38
+  CHECK(c.too_close == 4);               // -inf, 0.0, -3e38, 1e-30
+  for (int k = 0; k < g.count; ++k) {
+    CHECK(std::isfinite(scaled[k]));
+    CHECK(scaled[k] >= 0.0f);
+    CHECK(scaled[k] <= 1.0f);
+  }
+}

@@ -1,0 +1,133 @@
+#!/usr/bin/python3
+"""End-to-end check of hallucinate-train and hallucinate-eval on a tiny synthetic dataset.
+Fails (non-zero exit, a line per failure) when: PyTorch cannot load the trained file strictly,
+its metadata lacks a key, PyTorch's test RMSLE differs from hallucinate-eval's, the same seed gives
+different bytes, a resumed run differs from an uninterrupted one, or bad input is not refused
+cleanly (exit code, one-line message, no output file left)."""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import torch
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
+from hallucinate_ref import AutoEncoder, load_file, make_model  # noqa: E402
+from train import evaluate, preprocess  # noqa: E402
+
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def scans(rng, count, beams=126):
+    """Rooms as a laser sees them (metres): walls, open directions (inf / NaN), hidden obstacles."""
+    x = np.empty((count, beams), np.float32)
+    for b in range(count):
+        cuts = np.sort(rng.integers(1, beams, 4))
+        edges = np.concatenate([[0], cuts, [beams]])
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            x[b, lo:hi] = rng.uniform(0.5, 12.0)
+        x[b] += rng.normal(0, 0.02, beams)
+    x[rng.random(x.shape) < 0.05] = np.inf
+    x[rng.random(x.shape) < 0.02] = np.nan
+    y = np.where(rng.random(x.shape) < 0.3, np.nan_to_num(x, nan=30, posinf=30) * rng.uniform(0.3, 1.0, x.shape), x)
+    return x, y.astype(np.float32)
+
+
+def run(args, expect=0):
+    p = subprocess.run(args, capture_output=True, text=True)
+    check(p.returncode == expect, f"{' '.join(map(str, args))}: exit {p.returncode}, expected {expect}; stderr: {p.stderr.strip()}")
+    return p
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--train", required=True)
+    ap.add_argument("--eval", required=True)
+    ap.add_argument("--work", required=True)
+    a = ap.parse_args()
+    shutil.rmtree(a.work, ignore_errors=True)
+    data = os.path.join(a.work, "data")
+    os.makedirs(data)
+    rng = np.random.default_rng(3)
+    for split, n in (("train", 160), ("val", 64), ("test", 70)):
+        x, y = scans(rng, n)
+        np.save(os.path.join(data, f"{split}_x.npy"), x)
+        np.save(os.path.join(data, f"{split}_y.npy"), y)
+    out = lambda name: os.path.join(a.work, name)  # noqa: E731
+    common = [a.train, "--data", data, "--seed", "4", "--quiet"]
+
+    # 1. Train; PyTorch loads the file strictly and agrees with hallucinate-eval.
+    run(common + ["--epochs", "3", "--out", out("a.safetensors")])
+    tensors, meta = load_file(out("a.safetensors"))
+    for key in ("beams", "channels", "kernel", "stride", "encoder_padding", "decoder_padding", "output_padding",
+                "skip", "gamma", "max_range", "bn_eps", "dataset", "seed", "epochs", "val_rmsle"):
+        check(key in meta, f"metadata key {key} missing")
+    model = make_model("authors", skip=meta.get("skip", "add"), gamma=meta.get("gamma", "2"))
+    try:
+        model.load_state_dict(tensors, strict=True)
+    except Exception as e:  # noqa: BLE001
+        check(False, f"PyTorch load_state_dict: {e}")
+    xt, yt = preprocess(np.load(os.path.join(data, "test_x.npy")), np.load(os.path.join(data, "test_y.npy")))
+    torch_rmsle = evaluate(model, torch.from_numpy(xt).float(), torch.from_numpy(yt).float())
+    p = run([a.eval, "--weights", out("a.safetensors"), "--data", data, "--split", "test", "--split", "val"])
+    lines = p.stdout.strip().splitlines()
+    check(len(lines) == 2 and lines[0].startswith("split test samples 70 "), f"eval output: {p.stdout!r}")
+    if lines:
+        fields = lines[0].split()
+        cpp_rmsle, baseline = float(fields[fields.index("rmsle") + 1]), float(fields[fields.index("baseline_rmsle") + 1])
+        check(abs(cpp_rmsle - torch_rmsle) <= 1e-5 * max(torch_rmsle, 1e-3),
+              f"hallucinate-eval rmsle {cpp_rmsle} vs PyTorch {torch_rmsle}")
+        d = np.log(xt + 1) - np.log(yt + 1)
+        base = np.mean([np.sqrt(np.mean(d[i:i + 32] ** 2)) for i in range(0, len(d), 32)])
+        check(abs(baseline - base) <= 1e-6, f"baseline {baseline} vs {base}")
+
+    # 2. Same seed, same threads: the same bytes.
+    run(common + ["--epochs", "3", "--out", out("b.safetensors")])
+    check(open(out("a.safetensors"), "rb").read() == open(out("b.safetensors"), "rb").read(),
+          "two runs with the same seed wrote different weights")
+
+    # 3. Resume: 2 epochs, then on to 3, equals 3 epochs in one go (checkpoint tensors).
+    run(common + ["--epochs", "2", "--out", out("c.safetensors")])
+    run(common + ["--epochs", "3", "--out", out("c.safetensors"), "--resume"])
+    t3, _ = load_file(out("a.safetensors.ckpt"))
+    tr, mr = load_file(out("c.safetensors.ckpt"))
+    check(set(t3) == set(tr) and all(torch.equal(t3[k], tr[k]) for k in t3), "resumed run differs from an uninterrupted one")
+    check(mr.get("epoch") == "3", f"resumed checkpoint epoch {mr.get('epoch')}")
+
+    # 4. Bad input: one line on stderr, exit status, no output file.
+    bad = out("bad_x.npy")
+    with open(bad, "wb") as f:
+        f.write(open(os.path.join(data, "train_x.npy"), "rb").read()[:300])
+    cases = [
+        ([a.train, "--train-x", bad, "--train-y", os.path.join(data, "train_y.npy"), "--out", out("bad1.safetensors")], 1, "bad1"),
+        ([a.train, "--train-x", os.path.join(data, "train_x.npy"), "--train-y", os.path.join(data, "val_y.npy"),
+          "--out", out("bad2.safetensors")], 1, "bad2"),
+        ([a.train, "--train-x", out("none.npy"), "--train-y", out("none.npy"), "--out", out("bad3.safetensors")], 1, "bad3"),
+        ([a.train, "--data", data, "--out", out("bad4.safetensors"), "--gamma", "3"], 2, "bad4"),
+        ([a.train, "--data", data, "--out", out("bad5.safetensors"), "--bogus"], 2, "bad5"),
+        ([a.eval, "--weights", bad, "--data", data], 1, None),
+        ([a.eval, "--weights", out("a.safetensors"), "--x", bad, "--y", bad], 1, None),
+    ]
+    for args, code, name in cases:
+        p = run(args, expect=code)
+        check(p.stderr.count("\n") == 1 and "error:" in p.stderr, f"{args[1:]}: stderr not one error line: {p.stderr!r}")
+        if name:
+            check(not os.path.exists(out(name + ".safetensors")), f"{name}: output file left behind")
+            check(not os.path.exists(out(name + ".safetensors.tmp")), f"{name}: temporary file left behind")
+    if failures:
+        print(f"{len(failures)} failure(s)")
+        sys.exit(1)
+    print("hallucinate-train / hallucinate-eval end-to-end checks passed")
+
+
+if __name__ == "__main__":
+    main()

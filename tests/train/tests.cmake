@@ -1,0 +1,35 @@
+# Training: parity with PyTorch (goldens made at build time by python/make_train_goldens.py; none
+# is committed), data and CLI checks.
+set(_hl_train_golden ${HALLUCINATE_GOLDEN_DIR}/train)
+add_custom_command(
+  OUTPUT ${_hl_train_golden}/stamp
+  COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/make_train_goldens.py --out ${_hl_train_golden}
+  COMMAND ${CMAKE_COMMAND} -E touch ${_hl_train_golden}/stamp
+  DEPENDS ${PROJECT_SOURCE_DIR}/python/make_train_goldens.py ${PROJECT_SOURCE_DIR}/python/train.py ${_hl_ref_sources}
+  COMMENT "PyTorch: writing training parity goldens")
+add_custom_target(hallucinate_train_goldens ALL DEPENDS ${_hl_train_golden}/stamp)
+
+hallucinate_test(train_parity_test train/train_parity_test.cpp)
+add_dependencies(train_parity_test hallucinate_train_goldens)
+
+hallucinate_test(train_data_test train/data_test.cpp)
+add_dependencies(train_data_test hallucinate_train_goldens)
+
+# The programs end to end (tiny synthetic dataset): PyTorch loads what hallucinate-train writes and
+# agrees with hallucinate-eval; same seed, same bytes; resume equals an uninterrupted run; bad input
+# fails with one line and leaves no file.
+if(TARGET hallucinate-train AND TARGET hallucinate-eval)
+  add_test(NAME train_cli_test
+    COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/cli_check.py
+            --train $<TARGET_FILE:hallucinate-train> --eval $<TARGET_FILE:hallucinate-eval>
+            --work ${CMAKE_CURRENT_BINARY_DIR}/train_cli)
+endif()
+
+# The shipped model (weights/default.safetensors, committed): C++ loader, PyTorch loader, agreement.
+hallucinate_test(train_weights_test train/weights_test.cpp)
+target_compile_definitions(train_weights_test PRIVATE HALLUCINATE_WEIGHTS_FILE="${PROJECT_SOURCE_DIR}/weights/default.safetensors")
+if(TARGET hallucinate-eval)
+  add_test(NAME train_weights_pytorch_test
+    COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/weights_check.py
+            ${PROJECT_SOURCE_DIR}/weights/default.safetensors $<TARGET_FILE:hallucinate-eval> ${CMAKE_CURRENT_BINARY_DIR}/train_weights)
+endif()

@@ -1,0 +1,48 @@
+// A network chosen at run time: the Table I configurations for N = 126 (authors' code) and N = 128
+// (paper's text) behind one interface, so a program can pick the spec from a weights file's metadata.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <hallucinate/scan/hallucinator.hpp>
+#include <hallucinate/spec.hpp>
+#include <hallucinate/status.hpp>
+
+namespace hallucinate::cli {
+
+// What selects a compiled spec: N, skip mode and gamma = gamma_num / gamma_den.
+struct ModelShape {
+  int beams = 126;
+  Skip skip = Skip::add;
+  int gamma_num = 2, gamma_den = 1;
+};
+
+// One loaded network plus the scan pipeline (windows, blending, fusion) of its spec.
+class Model {
+ public:
+  virtual ~Model() = default;
+  virtual ModelShape shape() const = 0;
+  virtual double max_range() const = 0;
+  // Loads safetensors bytes; the loader checks the file's metadata and shapes against the spec.
+  virtual Status load(const unsigned char* bytes, std::size_t size) = 0;
+  // Plans the windows for one laser geometry; process() then maps geometry.count beams.
+  virtual Status configure(const scan::ScanGeometry& geometry, const scan::Options& options) = 0;
+  virtual scan::Report process(const float* ranges, float* out) = 0;
+  // The network's own interface on one window of beams() scaled values (no windows, no fusion).
+  virtual void infer(const float* scaled_in, float* scaled_out) = 0;
+};
+
+// "126 beams, skip add, gamma 1/2": for messages.
+std::string describe(const ModelShape& shape);
+
+// The compiled spec for `shape`, or nullptr and a one-line reason in `error`.
+std::unique_ptr<Model> make_model(const ModelShape& shape, std::string& error);
+
+// Per-shape factories, one translation unit each (compile time and memory stay per file).
+std::unique_ptr<Model> make_authors_add(int gamma_num, int gamma_den);
+std::unique_ptr<Model> make_authors_none(int gamma_num, int gamma_den);
+std::unique_ptr<Model> make_paper_add(int gamma_num, int gamma_den);
+std::unique_ptr<Model> make_paper_none(int gamma_num, int gamma_den);
+
+}  // namespace hallucinate::cli

@@ -1,0 +1,52 @@
+// Model for one compile-time Spec. Included only by the models_*.cpp files.
+#pragma once
+
+#include <memory>
+
+#include <hallucinate/io/load.hpp>
+#include <hallucinate/network.hpp>
+
+#include "model.hpp"
+
+namespace hallucinate::cli {
+
+template <class S>
+class ModelImpl final : public Model {
+ public:
+  using Net = Network<S>;
+  using Pipeline = scan::Hallucinator<S, 2048, 1>;
+
+  ModelImpl(ModelShape shape) : shape_(shape), pipeline_(net_) {}
+
+  ModelShape shape() const override { return shape_; }
+  double max_range() const override { return double(net_.max_range()); }
+  Status load(const unsigned char* bytes, std::size_t size) override {
+    return io::load_safetensors(bytes, size, net_);
+  }
+  Status configure(const scan::ScanGeometry& geometry, const scan::Options& options) override {
+    return pipeline_.configure(geometry, options);
+  }
+  scan::Report process(const float* ranges, float* out) override { return pipeline_.process(ranges, out, *ws_); }
+  void infer(const float* scaled_in, float* scaled_out) override { net_.infer(scaled_in, scaled_out, ws_net_); }
+
+ private:
+  ModelShape shape_;
+  Net net_{};
+  Pipeline pipeline_;
+  // The workspaces are large (every activation, 2048-beam buffers): on the heap, not the stack.
+  std::unique_ptr<typename Pipeline::Workspace> ws_ = std::make_unique<typename Pipeline::Workspace>();
+  typename Net::Workspace ws_net_{};
+};
+
+// The four gammas of Table I for one (N, skip) family.
+template <template <class> class SpecOf>
+std::unique_ptr<Model> make_family(ModelShape shape) {
+  const int n = shape.gamma_num, d = shape.gamma_den;
+  if (n == 1 && d == 2) return std::make_unique<ModelImpl<SpecOf<std::ratio<1, 2>>>>(shape);
+  if (n == 1 && d == 1) return std::make_unique<ModelImpl<SpecOf<std::ratio<1>>>>(shape);
+  if (n == 2 && d == 1) return std::make_unique<ModelImpl<SpecOf<std::ratio<2>>>>(shape);
+  if (n == 4 && d == 1) return std::make_unique<ModelImpl<SpecOf<std::ratio<4>>>>(shape);
+  return nullptr;
+}
+
+}  // namespace hallucinate::cli

@@ -1,0 +1,13 @@
+// PaperSpec<Skip::none, gamma> for the Table I gammas (N = 128): one translation unit per family.
+#include "model_impl.hpp"
+
+namespace hallucinate::cli {
+
+template <class Gamma>
+using paper_none_spec = PaperSpec<Skip::none, Gamma, float>;
+
+std::unique_ptr<Model> make_paper_none(int gamma_num, int gamma_den) {
+  return make_family<paper_none_spec>(ModelShape{128, Skip::none, gamma_num, gamma_den});
+}
+
+}  // namespace hallucinate::cli

@@ -1,0 +1,130 @@
+#include "weights.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#include <unistd.h>
+
+#include <hallucinate/io/metadata.hpp>
+#include <hallucinate/io/safetensors.hpp>
+
+#ifndef HALLUCINATE_SOURCE_WEIGHTS
+#define HALLUCINATE_SOURCE_WEIGHTS "weights/default.safetensors"
+#endif
+
+namespace hallucinate::cli {
+
+std::string describe(const ModelShape& s) {
+  std::string g = std::to_string(s.gamma_num) + (s.gamma_den == 1 ? "" : "/" + std::to_string(s.gamma_den));
+  return std::to_string(s.beams) + " beams, skip " + (s.skip == Skip::add ? "add" : "none") + ", gamma " + g;
+}
+
+std::unique_ptr<Model> make_model(const ModelShape& shape, std::string& error) {
+  std::unique_ptr<Model> m;
+  if (shape.beams == 126) m = shape.skip == Skip::add ? make_authors_add(shape.gamma_num, shape.gamma_den)
+                                                      : make_authors_none(shape.gamma_num, shape.gamma_den);
+  else if (shape.beams == 128) m = shape.skip == Skip::add ? make_paper_add(shape.gamma_num, shape.gamma_den)
+                                                           : make_paper_none(shape.gamma_num, shape.gamma_den);
+  if (!m) error = "no compiled network for " + describe(shape) + " (Table I: 126 or 128 beams, skip add|none, gamma 1/2, 1, 2 or 4)";
+  return m;
+}
+
+bool parse_gamma(const std::string& text, int& num, int& den) {
+  double g = 0;
+  if (!io::detail::parse_ratio(text, g)) return false;
+  static constexpr int table[][2] = {{1, 2}, {1, 1}, {2, 1}, {4, 1}};
+  for (const auto& r : table) {
+    if (std::fabs(g - double(r[0]) / r[1]) < 1e-9) {
+      num = r[0], den = r[1];
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+bool exists(const std::string& path) { return std::ifstream(path).good(); }
+}  // namespace
+
+std::string default_weights_path(const char* argv0) {
+  if (const char* env = std::getenv("HALLUCINATE_WEIGHTS"); env != nullptr && *env != '\0') return env;
+  // An installed program finds the installed model relative to itself: PREFIX/bin/../share/hallucinate.
+  std::string self = argv0 ? argv0 : "";
+  std::vector<char> buf(4096);
+  const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  if (n > 0) self.assign(buf.data(), static_cast<std::size_t>(n));
+  const std::size_t slash = self.find_last_of('/');
+  if (slash != std::string::npos) {
+    const std::string installed = self.substr(0, slash) + "/../share/hallucinate/default.safetensors";
+    if (exists(installed)) return installed;
+  }
+  return HALLUCINATE_SOURCE_WEIGHTS;
+}
+
+std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& flags, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = "cannot read weights '" + path + "': " + std::strerror(errno);
+    return nullptr;
+  }
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  io::SafetensorsView file;
+  if (const Status s = file.open(bytes.data(), bytes.size()); !s) {
+    error = "weights '" + path + "': " + s.message();
+    return nullptr;
+  }
+  char value[64];
+  std::size_t length = 0;
+  auto meta = [&](const char* key) -> std::optional<std::string> {
+    if (!file.metadata(key, value, sizeof value, length)) return std::nullopt;
+    return std::string(value, length);
+  };
+  const char* hint = " (a bare state_dict carries no metadata: give --beams 126|128 --skip add|none --gamma G)";
+
+  ModelShape shape;
+  if (flags.beams) {
+    shape.beams = *flags.beams;
+  } else if (auto b = meta("beams")) {
+    shape.beams = std::atoi(b->c_str());
+  } else {
+    error = "weights '" + path + "' do not say how many beams the model takes" + hint;
+    return nullptr;
+  }
+  if (flags.skip) {
+    shape.skip = *flags.skip;
+  } else if (auto s = meta("skip")) {
+    if (*s != "add" && *s != "none") {
+      error = "weights '" + path + "': metadata skip = '" + *s + "'; expected add or none";
+      return nullptr;
+    }
+    shape.skip = *s == "add" ? Skip::add : Skip::none;
+  } else {
+    error = "weights '" + path + "' do not say whether the model has skip connections" + hint;
+    return nullptr;
+  }
+  std::optional<std::string> gamma = flags.gamma ? flags.gamma : meta("gamma");
+  if (!gamma) {
+    error = "weights '" + path + "' do not give the model's gamma" + hint;
+    return nullptr;
+  }
+  if (!parse_gamma(*gamma, shape.gamma_num, shape.gamma_den)) {
+    error = "weights '" + path + "': gamma '" + *gamma + "' is not one of Table I's (1/2, 1, 2, 4)";
+    return nullptr;
+  }
+  std::unique_ptr<Model> model = make_model(shape, error);
+  if (!model) {
+    error = "weights '" + path + "': " + error;
+    return nullptr;
+  }
+  if (const Status s = model->load(bytes.data(), bytes.size()); !s) {
+    error = "weights '" + path + "' do not fit a network of " + describe(shape) + ": " + s.message();
+    return nullptr;
+  }
+  return model;
+}
+
+}  // namespace hallucinate::cli

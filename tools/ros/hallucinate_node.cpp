@@ -1,0 +1,92 @@
+// hallucinate_node (ROS 1): subscribes to a sensor_msgs/LaserScan topic and publishes the hallucinated
+// scan with the same header and geometry, so a costmap or local planner downstream sees the table tops
+// and glass the laser misses. Topics: `scan` in, `scan_hallucinated` out (remap as usual).
+// Parameters (private): ~weights (default: the shipped model), ~mode (fused | raw), ~overlap (beams
+// shared by neighbouring windows, -1: half a window), ~beams / ~skip / ~gamma (for a weights file
+// without metadata).
+#include <memory>
+#include <string>
+
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+
+#include <hallucinate/scan/view.hpp>
+
+#include "weights.hpp"
+
+namespace {
+
+class Node {
+ public:
+  Node(ros::NodeHandle& nh, ros::NodeHandle& private_nh, std::unique_ptr<hallucinate::cli::Model> model,
+       hallucinate::scan::Options options)
+      : model_(std::move(model)), options_(options) {
+    publisher_ = nh.advertise<sensor_msgs::LaserScan>("scan_hallucinated", 10);
+    subscriber_ = nh.subscribe("scan", 10, &Node::on_scan, this);
+    (void)private_nh;
+  }
+
+ private:
+  void on_scan(const sensor_msgs::LaserScan::ConstPtr& in) {
+    const hallucinate::scan::ScanView<float> view = hallucinate::scan::view_of(*in);
+    const hallucinate::scan::ScanGeometry g = view.geometry();
+    // Plan the windows once per laser geometry; a driver that changes it mid-run is re-planned.
+    if (!configured_ || !hallucinate::scan::same_beams(g, geometry_)) {
+      const hallucinate::Status s = model_->configure(g, options_);
+      configured_ = bool(s);
+      geometry_ = g;
+      if (!s) {
+        ROS_ERROR_THROTTLE(5.0, "hallucinate: cannot process this laser's scans: %s", s.message());
+        return;
+      }
+    }
+    if (!configured_) return;
+    sensor_msgs::LaserScan out = *in;  // header, angles, times, limits, intensities: all as they came
+    model_->process(in->ranges.data(), out.ranges.data());
+    publisher_.publish(out);
+  }
+
+  std::unique_ptr<hallucinate::cli::Model> model_;
+  hallucinate::scan::Options options_;
+  hallucinate::scan::ScanGeometry geometry_{};
+  bool configured_ = false;
+  ros::Publisher publisher_;
+  ros::Subscriber subscriber_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "hallucinate");
+  ros::NodeHandle nh, private_nh("~");
+  std::string weights, mode, skip, gamma;
+  int overlap = -1, beams = 0;
+  private_nh.param<std::string>("weights", weights, hallucinate::cli::default_weights_path(argv[0]));
+  private_nh.param<std::string>("mode", mode, "fused");
+  private_nh.param("overlap", overlap, -1);
+  private_nh.param("beams", beams, 0);
+  private_nh.param<std::string>("skip", skip, "");
+  private_nh.param<std::string>("gamma", gamma, "");
+  if (mode != "fused" && mode != "raw") {
+    ROS_FATAL("hallucinate: ~mode '%s': expected fused or raw", mode.c_str());
+    return 2;
+  }
+  hallucinate::cli::ShapeFlags flags;
+  if (beams) flags.beams = beams;
+  if (!skip.empty()) flags.skip = skip == "none" ? hallucinate::Skip::none : hallucinate::Skip::add;
+  if (!gamma.empty()) flags.gamma = gamma;
+  std::string error;
+  auto model = hallucinate::cli::load_model(weights, flags, error);
+  if (!model) {
+    ROS_FATAL("hallucinate: %s", error.c_str());
+    return 1;
+  }
+  hallucinate::scan::Options options;  // REP 117: NaN invalid, +inf no return, -inf too close
+  options.fusion = mode == "raw" ? hallucinate::scan::Fusion::raw : hallucinate::scan::Fusion::conservative;
+  options.overlap = overlap;
+  ROS_INFO("hallucinate: %s, %s mode, weights %s", hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(),
+           weights.c_str());
+  Node node(nh, private_nh, std::move(model), options);
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,126 @@
+// Shared by hallucinate-train and hallucinate-eval: argument reading, one-line errors, and the
+// choice of compile-time network spec from run-time settings (skip, gamma, beams).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <ratio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <hallucinate/spec.hpp>
+
+namespace hallucinate::cli {
+
+// A usage or input problem: printed as one line, exit status 2 (usage) or 1 (data).
+struct Failure : std::runtime_error {
+  int code;
+  Failure(const std::string& what, int c = 1) : std::runtime_error(what), code(c) {}
+};
+
+// --name value and --flag arguments; every option must be known, given at most once (or repeatable).
+class Args {
+ public:
+  Args(int argc, char** argv, const std::vector<std::string>& valued, const std::vector<std::string>& flags,
+       const std::vector<std::string>& repeatable = {}) {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto is = [&](const std::vector<std::string>& v) { return std::find(v.begin(), v.end(), a) != v.end(); };
+      if (is(flags)) {
+        values_[a].push_back("1");
+      } else if (is(valued) || is(repeatable)) {
+        if (i + 1 >= argc) throw Failure(a + " needs a value", 2);
+        if (!is(repeatable) && values_.count(a)) throw Failure(a + " given twice", 2);
+        values_[a].push_back(argv[++i]);
+      } else {
+        throw Failure("unknown argument '" + a + "' (see --help)", 2);
+      }
+    }
+  }
+  bool has(const std::string& k) const { return values_.count(k) != 0; }
+  std::string get(const std::string& k, const std::string& fallback = "") const {
+    return has(k) ? values_.at(k).front() : fallback;
+  }
+  std::vector<std::string> all(const std::string& k) const { return has(k) ? values_.at(k) : std::vector<std::string>{}; }
+  double number(const std::string& k, double fallback) const {
+    if (!has(k)) return fallback;
+    const std::string v = get(k);
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !std::isfinite(d)) throw Failure(k + " '" + v + "' is not a number", 2);
+    return d;
+  }
+  long long integer(const std::string& k, long long fallback, long long min, long long max) const {
+    if (!has(k)) return fallback;
+    const std::string v = get(k);
+    char* end = nullptr;
+    const long long n = std::strtoll(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || n < min || n > max)
+      throw Failure(k + " '" + v + "' is not an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]", 2);
+    return n;
+  }
+
+ private:
+  std::map<std::string, std::vector<std::string>> values_;
+};
+
+inline bool file_exists(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f) std::fclose(f);
+  return f != nullptr;
+}
+
+struct AuthorsShape {
+  template <Skip s, class g>
+  using at = AuthorsSpec<s, g, float>;
+};
+struct PaperShape {
+  template <Skip s, class g>
+  using at = PaperSpec<s, g, float>;
+};
+
+// Calls f.template operator()<Spec>() for the float spec with these settings (the authors' N = 126
+// shape or the paper's N = 128), or throws a Failure naming what is not supported.
+template <class F>
+void with_spec(int beams, const std::string& skip, const std::string& gamma, F&& f) {
+  if (skip != "add" && skip != "none") throw Failure("skip must be 'add' or 'none', not '" + skip + "'", 2);
+  const bool add = skip == "add";
+  auto by_gamma = [&](auto shape) {
+    using Shape = decltype(shape);
+    if (gamma == "2") return add ? f(typename Shape::template at<Skip::add, std::ratio<2>>{})
+                                 : f(typename Shape::template at<Skip::none, std::ratio<2>>{});
+    if (gamma == "1/2" || gamma == "0.5") return add ? f(typename Shape::template at<Skip::add, std::ratio<1, 2>>{})
+                                                     : f(typename Shape::template at<Skip::none, std::ratio<1, 2>>{});
+    if (gamma == "1") return add ? f(typename Shape::template at<Skip::add, std::ratio<1>>{})
+                                 : f(typename Shape::template at<Skip::none, std::ratio<1>>{});
+    if (gamma == "4") return add ? f(typename Shape::template at<Skip::add, std::ratio<4>>{})
+                                 : f(typename Shape::template at<Skip::none, std::ratio<4>>{});
+    throw Failure("gamma must be 1/2, 1, 2 or 4 (Table I), not '" + gamma + "'", 2);
+  };
+  if (beams == 126) return by_gamma(AuthorsShape{});
+#ifdef HALLUCINATE_TRAIN_PAPER_SHAPE
+  if (beams == 128) return by_gamma(PaperShape{});
+#endif
+  throw Failure("the data has " + std::to_string(beams) + " beams; this program is built for the authors' 126", 1);
+}
+
+template <class F>
+int guarded(const char* program, F&& body) {
+  try {
+    return body();
+  } catch (const Failure& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return e.code;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return 1;
+  }
+}
+
+}  // namespace hallucinate::cli
