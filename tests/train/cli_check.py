@@ -103,7 +103,14 @@ def main():
     check(set(t3) == set(tr) and all(torch.equal(t3[k], tr[k]) for k in t3), "resumed run differs from an uninterrupted one")
     check(mr.get("epoch") == "3", f"resumed checkpoint epoch {mr.get('epoch')}")
 
-    # 4. Bad input: one line on stderr, exit status, no output file.
+    # 4. Fine-tuning starts from a weights file: one epoch from a.safetensors moves away from it.
+    run(common + ["--epochs", "1", "--init", out("a.safetensors"), "--out", out("d.safetensors")])
+    td, _ = load_file(out("d.safetensors"))
+    check(all(td[k].shape == tensors[k].shape for k in tensors), "fine-tuned file has other shapes")
+    delta = max((td[k].double() - tensors[k].double()).abs().max().item() for k in tensors if k.endswith("weight"))
+    check(0 < delta < 0.05, f"fine-tuning moved the weights by {delta} (expected a small, non-zero change)")
+
+    # 5. Bad input: one line on stderr, exit status, no output file.
     bad = out("bad_x.npy")
     with open(bad, "wb") as f:
         f.write(open(os.path.join(data, "train_x.npy"), "rb").read()[:300])
