@@ -58,10 +58,10 @@ TEST_CASE("a bit flip in the max_range or bn_eps metadata is detected" * doctest
   CHECK_MESSAGE(t.wrong_networks == 0, t.first_problem);
 }
 
-// Gap 2. max_range is checked finite and positive as a double, then cast to float: "1e300" becomes
+// Gap 2 (fixed: the loader checks the value in the scalar type). max_range was checked finite and positive as a double, then cast to float: "1e300" becomes
 // +inf, and hallucinate() then returns inf or NaN for every beam. The loader must reject a
 // max_range the scalar type cannot hold (or the output must stay finite).
-TEST_CASE("a max_range the scalar type cannot hold is rejected" * doctest::should_fail()) {
+TEST_CASE("a max_range the scalar type cannot hold is rejected") {
   const Bytes b = test::read_file(default_weights_path());
   const Bytes huge = with_header(b, with_metadata(header_of(b), "max_range", "1e300"));
   auto net = std::make_unique<Net>();
@@ -78,10 +78,10 @@ TEST_CASE("a max_range the scalar type cannot hold is rejected" * doctest::shoul
   CHECK_FALSE(s.ok());
 }
 
-// Gap 3. A metadata value longer than the loader's 256-byte buffer is treated as absent, so a spec
+// Gap 3 (fixed: a known key too long is bad_metadata). A metadata value longer than the loader's 256-byte buffer is treated as absent, so a spec
 // setting that contradicts the network is silently skipped: here beams "128" (the paper's N) padded
 // with spaces loads into the authors' N = 126 network. It must be bad_metadata.
-TEST_CASE("an over-long metadata value is an error, not an absent key" * doctest::should_fail()) {
+TEST_CASE("an over-long metadata value is an error, not an absent key") {
   const Bytes b = test::read_file(default_weights_path());
   const Bytes padded = with_header(b, with_metadata(header_of(b), "beams", "128" + std::string(300, ' ')));
   auto net = std::make_unique<Net>();
@@ -89,9 +89,9 @@ TEST_CASE("an over-long metadata value is an error, not an absent key" * doctest
   CHECK_MESSAGE(!s.ok(), "an N = 128 file loaded into an N = 126 network");
 }
 
-// Gap 4. Duplicate metadata keys are accepted and the first one wins; Python's json (and so any
+// Gap 4 (fixed: a known key twice is bad_header). Duplicate metadata keys are accepted and the first one wins; Python's json (and so any
 // PyTorch-side tool reading the same header) takes the last. A duplicate key must be bad_header.
-TEST_CASE("a duplicated metadata key is an error" * doctest::should_fail()) {
+TEST_CASE("a duplicated metadata key is an error") {
   const Bytes b = test::read_file(default_weights_path());
   std::string h = header_of(b);
   const std::size_t meta = h.find("\"__metadata__\":{");

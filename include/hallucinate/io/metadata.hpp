@@ -60,11 +60,26 @@ template <class S>
 Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) noexcept {
   char value[256];
   std::size_t length = 0;
-  auto get = [&](const char* key) { return file.metadata(key, value, sizeof value, length); };
+  // A known key must appear at most once (readers differ on which duplicate wins) and fit the buffer
+  // (a value cut short must not read as an absent key).
+  Status bad;
+  auto get = [&](const char* key) {
+    const std::size_t n = file.metadata_count(key);
+    if (n == 0 || !bad.ok()) return false;
+    if (n > 1) {
+      bad = Status::error(StatusCode::bad_header, "metadata key '%s' appears %zu times", key, n);
+      return false;
+    }
+    if (!file.metadata(key, value, sizeof value, length)) {
+      bad = Status::error(StatusCode::bad_metadata, "metadata '%s' is longer than %zu characters", key, sizeof value - 1);
+      return false;
+    }
+    return true;
+  };
   auto text = [&]() { return std::string_view(value, length); };
 
   auto check_int = [&](const char* key, int expected) -> Status {
-    if (!get(key)) return Status::success();
+    if (!get(key)) return bad;
     int v[1], n = 0;
     if (!detail::parse_int_list(text(), v, 1, n) || n != 1)
       return Status::error(StatusCode::bad_metadata, "metadata '%s' = '%s' is not an integer", key, value);
@@ -75,7 +90,7 @@ Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) no
   };
   // One value per layer, from the spec's accessor over layers [first, first + S::depth).
   auto check_list = [&](const char* key, auto spec_value) -> Status {
-    if (!get(key)) return Status::success();
+    if (!get(key)) return bad;
     int v[64], n = 0;
     if (!detail::parse_int_list(text(), v, 64, n))
       return Status::error(StatusCode::bad_metadata, "metadata '%s' = '%s' is not a list of integers", key, value);
@@ -119,14 +134,20 @@ Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) no
                            value, static_cast<long long>(S::gamma::num), static_cast<long long>(S::gamma::den));
   }
   if (get("max_range")) {
-    if (!detail::parse_number(text(), settings.max_range) || !(settings.max_range > 0))
-      return Status::error(StatusCode::bad_metadata, "metadata 'max_range' = '%s' is not a positive number of metres", value);
+    using T = typename S::scalar;
+    // The scalar type must hold it, and its reciprocal (the input scale), as finite positive values.
+    const bool ok = detail::parse_number(text(), settings.max_range) && settings.max_range > 0 &&
+                    std::isfinite(static_cast<T>(settings.max_range)) && static_cast<T>(settings.max_range) > T(0) &&
+                    std::isfinite(T(1) / static_cast<T>(settings.max_range)) && T(1) / static_cast<T>(settings.max_range) > T(0);
+    if (!ok)
+      return Status::error(StatusCode::bad_metadata,
+                           "metadata 'max_range' = '%s' is not a positive number of metres this scalar type can hold", value);
   }
   if (get("bn_eps")) {
     if (!detail::parse_number(text(), settings.bn_eps) || !(settings.bn_eps > 0))
       return Status::error(StatusCode::bad_metadata, "metadata 'bn_eps' = '%s' is not a positive number", value);
   }
-  return Status::success();
+  return bad;
 }
 
 }  // namespace hallucinate::io

@@ -132,6 +132,13 @@ class SafetensorsView {
     });
   }
 
+  // How many metadata entries have this key (a well-formed file has at most one).
+  std::size_t metadata_count(std::string_view key) const noexcept {
+    std::size_t n = 0;
+    for_each_metadata([&](std::string_view k, std::string_view) { n += json::string_equals(k, key) ? 1 : 0; });
+    return n;
+  }
+
   // The decoded metadata value for `key` in out (NUL-terminated); false if absent or too long.
   bool metadata(std::string_view key, char* out, std::size_t capacity, std::size_t& length) const noexcept {
     bool found = false;
