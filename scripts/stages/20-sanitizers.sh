@@ -16,7 +16,11 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$flags"
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DHALLUCINATE_BUILD_BENCHMARKS=OFF \
       -DHALLUCINATE_BUILD_TOOLS="${HALLUCINATE_ASAN_TOOLS:-OFF}" -DHALLUCINATE_BUILD_EXAMPLES="${HALLUCINATE_ASAN_TOOLS:-OFF}"
 cmake --build "$build" -j"$jobs"
-export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
+# No detect_stack_use_after_return: its fake stack frames are not aligned for the 64-byte AVX-512
+# spills of parity_test_native (-march=native), which then crashes under ASan only (measured: passes
+# with the option off, SIGSEGV with it on).
+export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build" --output-on-failure -j"$jobs"
+# Valgrind (callgrind) cannot run an ASan binary; the instruction-count test runs in the main suite.
+ctest --test-dir "$build" --output-on-failure -j"$jobs" -E '^infer_instruction_count_is_data_independent$'
 echo "20-sanitizers: $((SECONDS - start)) s"

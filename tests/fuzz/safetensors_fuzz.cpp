@@ -99,10 +99,6 @@ void load_and_check(const unsigned char* data, std::size_t size) {
     in.fill(fill);
     net->infer(in, out, *ws);
     for (T v : out) HL_FUZZ_CHECK(std::isfinite(v) && v >= T(0) && v <= T(1));
-    // Known gap 2 (tests/reliability/known_gaps_test.cpp): a max_range that overflows the scalar
-    // type loads as inf and hallucinate() then returns inf/NaN. Skipped here so the fuzzer can look
-    // further; delete this condition once the loader rejects such files.
-    if (!std::isfinite(net->max_range())) continue;
     for (auto& x : in) x = fill * net->max_range();
     net->hallucinate(in, out, *ws);
     for (T v : out) HL_FUZZ_CHECK(std::isfinite(v) && v >= T(0) && v <= net->max_range());

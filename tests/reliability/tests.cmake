@@ -8,7 +8,7 @@ hallucinate_test(known_gaps_test ${_hl_rel}/known_gaps_test.cpp)
 hallucinate_test(thread_test ${_hl_rel}/thread_test.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(thread_test PRIVATE Threads::Threads)
-foreach(_t hostile_input_test truncation_test known_gaps_test timing_test thread_test)
+foreach(_t hostile_input_test truncation_test known_gaps_test thread_test)
   # weights/default.safetensors is used as soon as it exists (support.hpp).
   target_compile_definitions(${_t} PRIVATE HALLUCINATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

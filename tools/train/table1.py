@@ -178,7 +178,7 @@ def table(a):
         se = math.sqrt((sa ** 2 if sa == sa else 0) / na + (sb ** 2 if sb == sb else 0) / nb)
         return ma - mb, se
 
-    def claim(text, a_, b_, want_lower):
+    def claim(text, a_, b_, want_lower, verdicts=None):
         if a_ not in stats or b_ not in stats:
             w(f"- {text}: not measured (configuration missing).")
             return
@@ -186,12 +186,14 @@ def table(a):
         if stats[a_][2] < 2 or stats[b_][2] < 2:
             w(f"- {text}: n={a_} minus n={b_} = {100 * d:+.3f}e-2: **too few seeds to tell**.")
             return
+        v = verdicts or {"none": "no measurable difference here", "as_claimed": "holds",
+                         "opposite": "does not hold (the opposite is measured)"}
         if abs(d) <= 2 * se:
-            verdict = "no measurable difference here"
+            verdict = v["none"]
         elif (d < 0) == want_lower:
-            verdict = "holds"
+            verdict = v["as_claimed"]
         else:
-            verdict = "does not hold (the opposite is measured)"
+            verdict = v["opposite"]
         w(f"- {text}: n={a_} minus n={b_} = {100 * d:+.3f}e-2 (2 SE = {200 * se:.3f}e-2): **{verdict}**.")
 
     claim("Skip connections help (n=0 vs n=1, with gamma 2 and noise)", 0, 1, True)
@@ -199,12 +201,24 @@ def table(a):
     claim("gamma 2 beats gamma 1 (n=0 vs n=4)", 0, 4, True)
     claim("gamma 2 beats gamma 1/2 (n=0 vs n=3)", 0, 3, True)
     claim("gamma 4 is too much: gamma 2 beats gamma 4 (n=0 vs n=5)", 0, 5, True)
-    claim("Noise barely changes the mean (n=0 vs n=2; the paper has n=2 slightly better)", 0, 2, False)
+    claim("Noise barely changes the mean (n=0 with noise vs n=2 without; the paper has n=2 0.9 % better)", 0, 2, False,
+          {"none": "holds (no measurable difference)", "as_claimed": "does not hold: without noise is measurably better",
+           "opposite": "does not hold: noise measurably improves the mean here"})
     if 0 in stats and 2 in stats and stats[0][2] > 1 and stats[2][2] > 1:
         ratio = stats[2][1] / stats[0][1] if stats[0][1] > 0 else float("inf")
         w(f"- Noise roughly halves the spread across trainings (paper: std 0.57 -> 0.31): here std without noise / with noise = "
           f"{ratio:.2f} (from {stats[0][2]} and {stats[2][2]} seeds; a standard deviation from 3 seeds is itself uncertain by "
           "about +-50 %).")
+    stalled = [(n, r) for n in CONFIGS for r in res.get(n, []) if r["eval"]["test"]["rmsle"] >= r["eval"]["test"]["baseline"]]
+    if stalled:
+        w("- Trainings that ended worse than the raw laser (stalled early at a poor solution; the cause is not "
+          "diagnosed here): " + ", ".join(
+              f"{name(n, r['seed'])} (test {r['eval']['test']['rmsle']:.4f}, best val at epoch {r['log']['best_epoch']})"
+              for n, r in stalled) + ". Without them: " + "; ".join(
+              f"n={n} mean {100 * statistics.mean(x['eval']['test']['rmsle'] for x in res[n] if (n, x) not in stalled):.3f}e-2"
+              for n in sorted({n for n, _ in stalled}) if any((n, x) not in stalled for x in res[n])) + ".")
+    else:
+        w("- No training ended worse than the raw laser.")
     w("")
     w("## Caveats")
     w("")

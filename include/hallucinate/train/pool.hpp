@@ -48,8 +48,9 @@ class WorkerPool {
     wait_until([&] { return done_.load(std::memory_order_acquire) == size_ - 1; });
   }
 
-  // Inside a job: returns once every thread of the team has arrived. A waiter spins for a few
-  // microseconds (the usual case on an idle machine), then sleeps, so that on a busy machine it
+  // Inside a job: returns once every thread of the team has arrived. A waiter spins for some tens
+  // of microseconds (longer than the usual imbalance between threads, shorter than a wake-up
+  // through the kernel costs when repeated ~20 times per batch), then sleeps, so that on a busy machine it
   // hands its core to the thread it is waiting for instead of competing with it.
   void barrier() {
     if (size_ == 1) return;
@@ -63,7 +64,7 @@ class WorkerPool {
       }
       return;
     }
-    for (int spin = 0; spin < 4000; ++spin)
+    for (int spin = 0; spin < 100000; ++spin)
       if (phase_.load(std::memory_order_acquire) != phase) return;
     std::unique_lock<std::mutex> lock(barrier_mutex_);
     sleepers_.fetch_add(1);

@@ -144,11 +144,16 @@ inline std::vector<unsigned char> safetensors_bytes(const std::vector<TensorByte
   }
   header += '}';
   header.append((8 - header.size() % 8) % 8, ' ');
-  std::vector<unsigned char> out(8);
   const std::uint64_t n = header.size();
+  std::vector<unsigned char> out(static_cast<std::size_t>(8 + n + offset));
   for (int i = 0; i < 8; ++i) out[static_cast<std::size_t>(i)] = static_cast<unsigned char>(n >> (8 * i));
-  out.insert(out.end(), header.begin(), header.end());
-  for (const auto& t : tensors) out.insert(out.end(), t.bytes.begin(), t.bytes.end());
+  std::size_t at = 8;
+  std::memcpy(out.data() + at, header.data(), header.size());
+  at += header.size();
+  for (const auto& t : tensors) {
+    if (!t.bytes.empty()) std::memcpy(out.data() + at, t.bytes.data(), t.bytes.size());
+    at += t.bytes.size();
+  }
   return out;
 }
 
