@@ -5,7 +5,7 @@
 # of lines in total. gcov counts only code that is compiled: template code no test instantiates is
 # not in the denominator (docs/reliability.md).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 bash "$root/scripts/install-deps.sh" lcov
 build=$root/build/coverage
 minimum=${HALLUCINATE_COVERAGE_MIN:-95}
