@@ -6,7 +6,7 @@
 # to compile under ASan on the shared 2-core machine, which no CI budget holds; with them go the
 # tests that need a tool (tests/cli, tests/embed, tools/sim's sim_tests).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/../../.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 bash "$root/scripts/install-deps.sh"
 build=$root/build/asan
 jobs=${HALLUCINATE_JOBS:-$(nproc)}  # parallel jobs; the machine's cores by default
