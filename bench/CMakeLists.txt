@@ -3,8 +3,9 @@
 find_package(benchmark REQUIRED)
 
 set(HALLUCINATE_BENCH_FLAGS -O3 -march=native)
-add_executable(hallucinate_bench core_bench.cpp)
-target_link_libraries(hallucinate_bench PRIVATE hallucinate::hallucinate benchmark::benchmark)
+find_package(Threads REQUIRED)
+add_executable(hallucinate_bench core_bench.cpp ring_bench.cpp)
+target_link_libraries(hallucinate_bench PRIVATE hallucinate::hallucinate benchmark::benchmark Threads::Threads)
 target_compile_options(hallucinate_bench PRIVATE ${HALLUCINATE_BENCH_FLAGS})
 target_compile_definitions(hallucinate_bench PRIVATE HALLUCINATE_GOLDEN_DIR="${CMAKE_BINARY_DIR}/golden")
 if(TARGET hallucinate_goldens)

@@ -124,4 +124,4 @@ BENCHMARK(BM_PlainReference)->Unit(benchmark::kMicrosecond);
 }  // namespace
 }  // namespace hallucinate::bench
 
-BENCHMARK_MAIN();
+BENCHMARK_MAIN();  // with ring_bench.cpp's benchmarks in the same binary

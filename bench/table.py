@@ -16,21 +16,29 @@ def main(path):
     ctx = run["context"]
     print(f"Run on {ctx.get('host_name', '?')}, {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, "
           f"{ctx.get('date')}; medians of {next(iter(rows.values())).get('repetitions', 1)} repetitions, CPU time.\n")
-    print("| benchmark | label | time per iteration (us) | GFLOP/s | efficiency (of measured peak) |")
-    print("|---|---|---|---|---|")
+    print("| benchmark | label | CPU time (us) | wall time (us) | GFLOP/s | efficiency (of measured peak) |")
+    print("|---|---|---|---|---|---|")
     for name, b in rows.items():
         gflops = b.get("GFLOPs")
         eff = b.get("efficiency")
-        print(f"| {name} | {b.get('label', '')} | {b['cpu_time']:.1f} | "
+        print(f"| {name} | {b.get('label', '')} | {b['cpu_time']:.1f} | {b['real_time']:.1f} | "
               f"{'' if gflops is None else f'{gflops:.1f}'} | {'' if eff is None else f'{eff:.3f}'} |")
     single = rows.get("BM_SingleScan/0")
     torch1 = rows.get("BM_Libtorch/1")
-    ring = rows.get("BM_Ring360")
+    ring1 = rows.get("BM_Ring360/cores:1")
+    ring2 = rows.get("BM_Ring360/cores:2/real_time")
+    windows = rows.get("BM_Ring360Windows")
     print()
     if single and torch1:
         print(f"- libtorch batch 1 / hallucinate single scan: **{torch1['cpu_time'] / single['cpu_time']:.1f}x**")
-    if single and ring:
-        print(f"- 360 deg ring (720 beams, front end) / single scan: **{ring['cpu_time'] / single['cpu_time']:.2f}x**")
+    if single and ring1:
+        print(f"- 360 deg scan (3 lasers, 720-beam ring network, front end) on one core / single scan, CPU "
+              f"time: **{ring1['cpu_time'] / single['cpu_time']:.2f}x**")
+    if single and ring2:
+        print(f"- the same on two cores / single scan, wall time: **{ring2['real_time'] / single['real_time']:.2f}x**")
+    if single and windows:
+        print(f"- the same with 126-beam windows (blended) on one core / single scan, CPU time: "
+              f"{windows['cpu_time'] / single['cpu_time']:.2f}x")
     if single:
         print(f"- single-scan efficiency: **{single['efficiency']:.3f}** of the measured FMA peak "
               f"({single.get('peak_GFLOPs', 0):.0f} GFLOP/s)")

@@ -6,6 +6,7 @@
     /usr/bin/python3 python/make_goldens.py --out build/golden
 """
 import argparse
+import copy
 import os
 import sys
 from fractions import Fraction
@@ -14,6 +15,7 @@ import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from hallucinate_ref import make_model, save_file  # noqa: E402
+from hallucinate_ref.model import SPECS, AutoEncoder  # noqa: E402
 
 GAMMAS = {"g1_2": Fraction(1, 2), "g1": Fraction(1), "g2": Fraction(2), "g4": Fraction(4)}
 
@@ -73,6 +75,41 @@ def write(out, name, model, gen, dtype=torch.float32, count=24, weights_dtype=No
     save_file({"inputs": x, "outputs": y}, os.path.join(out, name + ".io.safetensors"))
 
 
+RING_BEAMS = 720  # 360 degrees at 0.5 degrees
+
+
+def unrolled_ring(model, rings, lead):
+    """What the ring network must give: the same weights on one long window of the ring unrolled,
+    starting `lead` beams before ring beam 0 (a multiple of 16, so the window is in phase with the
+    ring), read off where the window sees at least the receptive field on both sides."""
+    n = rings.shape[1]
+    width = 126 + 16 * -(-(n + 2 * lead - 126) // 16)  # the authors' shape takes 126 + 16 k beams
+    shape = dict(SPECS["authors"], beams=width)
+    long_window = AutoEncoder(**shape, skip=model.skip, gamma=model.gamma).to(rings.dtype)
+    long_window.load_state_dict(model.state_dict())
+    long_window.eval()
+    index = (torch.arange(width) - lead) % n
+    with torch.no_grad():
+        y = long_window(rings[:, index])
+    return y[:, lead:lead + n]
+
+
+def write_ring(out, name, model, gen, count=12):
+    """A ring golden: the window model's weights, [count, 720] ring scans, PyTorch's float32 outputs
+    (the oracle, as for every golden) and the float64 outputs of the same weights ("exact"). Two
+    float64 unrollings with different leads must agree, which checks the 60-beam receptive field."""
+    model.eval()
+    x = scans(gen, count, RING_BEAMS)
+    y = unrolled_ring(model, x, 80)
+    exact = copy.deepcopy(model).double()  # the float32 weights, exactly
+    e = unrolled_ring(exact, x.double(), 80)
+    other = unrolled_ring(exact, x.double(), 160)
+    assert torch.allclose(e, other, rtol=0, atol=1e-12), (e - other).abs().max()
+    save_file(model.state_dict(), os.path.join(out, name + ".safetensors"),
+              model.metadata(provenance="python/make_goldens.py", config=name))
+    save_file({"inputs": x, "outputs": y, "exact": e}, os.path.join(out, name + ".io.safetensors"))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", required=True)
@@ -104,6 +141,15 @@ def main():
         model = make_model("authors", skip="add", gamma=Fraction(2))
         calibrate(model, gen, model.beams)
         write(args.out, name, model, gen, **kw)
+    # Rings of 720 beams (ring.hpp) for the window shape's weights.
+    for skip in ("none", "add"):
+        for gname in ("g1_2", "g2"):
+            gen = torch.Generator().manual_seed(seed)
+            torch.manual_seed(seed)
+            seed += 1
+            model = make_model("authors", skip=skip, gamma=GAMMAS[gname])
+            calibrate(model, gen, model.beams)
+            write_ring(args.out, f"ring_authors_{skip}_{gname}", model, gen)
     print(f"goldens written to {args.out}")
 
 

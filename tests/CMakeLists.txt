@@ -40,6 +40,9 @@ hallucinate_test(parity_test_reuse_kernel core/parity_test.cpp)
 target_compile_definitions(parity_test_reuse_kernel PRIVATE HALLUCINATE_REUSE_MAX_VECTORS=64)
 hallucinate_test(loader_test core/loader_test.cpp)
 hallucinate_test(spec_test core/spec_test.cpp)
+hallucinate_test(ring_test core/ring_test.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(ring_test PRIVATE Threads::Threads)
 hallucinate_test(gamma_no_pow_test core/gamma_no_pow_test.cpp)
 
 # No heap allocation in infer: a counting operator new, and Eigen's own guard.

@@ -4,5 +4,6 @@
 #include "eigen.hpp"
 #include "io/load.hpp"
 #include "network.hpp"
+#include "ring.hpp"
 #include "spec.hpp"
 #include "status.hpp"

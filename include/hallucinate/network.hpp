@@ -25,9 +25,10 @@ struct layer_of {
   using T = typename S::scalar;
   using type = std::conditional_t<
       (l < S::depth),
-      Conv1dLayer<T, S::in_channels(l), S::out_channels(l), S::kernel, S::stride, S::padding(l), S::length_in(l)>,
+      Conv1dLayer<T, S::in_channels(l), S::out_channels(l), S::kernel, S::stride, S::padding(l), S::length_in(l),
+                  S::length_out(l)>,
       ConvTranspose1dLayer<T, S::in_channels(l), S::out_channels(l), S::kernel, S::stride, S::padding(l),
-                           S::output_padding(l), S::length_in(l)>>;
+                           S::output_padding(l), S::length_in(l), S::length_out(l)>>;
 };
 // Activation l is the input of layer l (activation 0 is the scan itself), sized for its reader.
 template <class S, int l>
@@ -43,6 +44,21 @@ struct tuples<S, std::integer_sequence<int, l...>> {
   using layers = std::tuple<typename layer_of<S, l>::type...>;
   using activations = std::tuple<typename activation_of<S, l>::type...>;
 };
+}  // namespace detail
+
+template <class S>
+class Network;
+namespace detail {
+template <class To, class From, int... l>
+void copy_layers(const Network<From>& from, Network<To>& to, std::integer_sequence<int, l...>) noexcept {
+  auto one = [&](auto& dst, const auto& src) {
+    static_assert(sizeof(dst.weight) == sizeof(src.weight) && sizeof(dst.bias) == sizeof(src.bias),
+                  "hallucinate: copy_weights needs layers of the same shape");
+    dst.weight = src.weight;
+    dst.bias = src.bias;
+  };
+  (one(to.template layer<l>(), from.template layer<l>()), ...);
+}
 }  // namespace detail
 
 template <class S>
@@ -89,6 +105,21 @@ class Network {
     run(ranges, scalar(1) / max_range_, hallucinated, max_range_, ws);
   }
 
+  // One inference shared by Parts threads: each thread calls this with its own Part (0 .. Parts - 1)
+  // and the same arguments and workspace, and computes the output rows [Part * n / Parts,
+  // (Part + 1) * n / Parts) of every layer. meet() is called `meetings` times between layers and
+  // must return only once every part has made that call (a barrier; parallel.hpp has one). The
+  // output is complete when every part has returned, and equals infer()'s bit for bit.
+  static constexpr int meetings = S::layers;
+  template <int Part, int Parts, class Meet>
+  void infer_part(const scalar* scaled_in, scalar* scaled_out, Workspace& ws, Meet&& meet) const noexcept {
+    run_part<Part, Parts>(scaled_in, scalar(1), scaled_out, scalar(1), ws, meet);
+  }
+  template <int Part, int Parts, class Meet>
+  void hallucinate_part(const scalar* ranges, scalar* hallucinated, Workspace& ws, Meet&& meet) const noexcept {
+    run_part<Part, Parts>(ranges, scalar(1) / max_range_, hallucinated, max_range_, ws, meet);
+  }
+
   // The range s that scales metres to [0, 1] (30 m for the paper's S300 lasers).
   scalar max_range() const noexcept { return max_range_; }
   // False until a loader has filled this network; an unloaded network outputs zeros.
@@ -115,27 +146,60 @@ class Network {
                   "hallucinate: the scan's scalar type differs from the network's");
   }
 
+  struct NoMeet {
+    void operator()() const noexcept {}
+  };
   void run(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws) const noexcept {
-    guard_input<scalar, beams>(in, in_scale, std::get<0>(ws.activations_).row(0));
-    run_layer<0>(ws);
-    apply_head<typename S::gamma, scalar, beams>(ws.raw_output_.data(), out_scale, out);
+    NoMeet none;
+    run_part<0, 1>(in, in_scale, out, out_scale, ws, none);
   }
 
-  template <int l>
-  void run_layer(Workspace& ws) const noexcept {
+  template <int Part, int Parts, class Meet>
+  void run_part(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws,
+                Meet& meet) const noexcept {
+    static_assert(Parts >= 1 && Part >= 0 && Part < Parts, "hallucinate: Part must be in [0, Parts)");
+    constexpr int first = Part * beams / Parts, last = (Part + 1) * beams / Parts;
+    guard_input<scalar, last - first>(in + first, in_scale, std::get<0>(ws.activations_).row(first));
+    wrap_margins<0, Part, Parts>(ws);
+    if constexpr (Parts > 1) meet();
+    run_layer<0, Part, Parts>(ws, meet);
+    apply_head<typename S::gamma, scalar, last - first>(ws.raw_output_.data() + first, out_scale, out + first);
+  }
+
+  template <int l, int Part, int Parts, class Meet>
+  void run_layer(Workspace& ws, Meet& meet) const noexcept {
     const auto& layer = std::get<l>(layers_);
     const scalar* x = std::get<l>(ws.activations_).row(0);
     if constexpr (l == S::layers - 1) {
       static_assert(layer_type<l>::out_channels == 1, "hallucinate: the last layer must have one channel");
-      convolve<false, false>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
+      convolve<false, false, Part, Parts>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
     } else {
       scalar* y = std::get<l + 1>(ws.activations_).row(0);
       if constexpr (S::skip_source(l) >= 0) {
-        convolve<true, true>(layer, x, y, std::get<S::skip_source(l) + 1>(ws.activations_).row(0));
+        convolve<true, true, Part, Parts>(layer, x, y, std::get<S::skip_source(l) + 1>(ws.activations_).row(0));
       } else {
-        convolve<true, false>(layer, x, y, static_cast<const scalar*>(nullptr));
+        convolve<true, false, Part, Parts>(layer, x, y, static_cast<const scalar*>(nullptr));
       }
-      run_layer<l + 1>(ws);
+      wrap_margins<l + 1, Part, Parts>(ws);
+      if constexpr (Parts > 1) meet();
+      run_layer<l + 1, Part, Parts>(ws, meet);
+    }
+  }
+
+  // A ring's margins hold the rows across the seam: the left margin copies the last rows (which the
+  // last part computed), the right margin the first rows (part 0's). Linear specs keep zero margins.
+  template <int a, int Part, int Parts>
+  static void wrap_margins(Workspace& ws) noexcept {
+    if constexpr (S::ring) {
+      using A = std::tuple_element_t<a, typename tuples::activations>;
+      constexpr int n = A::length, c = A::channels;
+      static_assert(A::margin_right <= n / Parts && n - A::margin_left >= (Parts - 1) * n / Parts,
+                    "hallucinate: a ring level is too short for its margins at this many parts");
+      A& act = std::get<a>(ws.activations_);
+      if constexpr (Part == Parts - 1)
+        for (int i = 0; i < A::margin_left * c; ++i) act.row(-A::margin_left)[i] = act.row(n - A::margin_left)[i];
+      if constexpr (Part == 0)
+        for (int i = 0; i < A::margin_right * c; ++i) act.row(n)[i] = act.row(0)[i];
     }
   }
 
@@ -143,5 +207,15 @@ class Network {
   scalar max_range_ = scalar(30);
   bool loaded_ = false;
 };
+
+// Copies the folded weights between two networks whose layers have the same channels, kernel and
+// stride, whatever their beam counts: a window network and its ring (ring.hpp), or two window widths.
+template <class To, class From>
+void copy_weights(const Network<From>& from, Network<To>& to) noexcept {
+  static_assert(From::layers == To::layers, "hallucinate: copy_weights needs the same number of layers");
+  detail::copy_layers(from, to, std::make_integer_sequence<int, From::layers>{});
+  to.set_max_range(from.max_range());
+  to.set_loaded(from.loaded());
+}
 
 }  // namespace hallucinate

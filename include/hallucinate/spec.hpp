@@ -85,6 +85,8 @@ struct Spec {
   using scalar = Scalar_;
   using gamma = std::ratio<Gamma::num, Gamma::den>;
   static constexpr int beams = Beams;
+  static constexpr int trained_beams = Beams;  // the N a weights file's metadata must state
+  static constexpr bool ring = false;          // ring.hpp: circular convolutions round a 360 degree scan
   static constexpr int kernel = Kernel;
   static constexpr int stride = Stride;
   static constexpr Skip skip = SkipMode;

@@ -19,6 +19,9 @@ hallucinate_scan_test(scan_sanitise_test scan/sanitise_test.cpp)
 hallucinate_scan_test(scan_grid_windows_test scan/grid_windows_test.cpp)
 hallucinate_scan_test(scan_hallucinator_test scan/hallucinator_test.cpp)
 hallucinate_scan_test(scan_seam_test scan/seam_test.cpp)
+hallucinate_scan_test(scan_ring_test scan/ring_test.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(scan_ring_test PRIVATE Threads::Threads)
 hallucinate_scan_test(scan_formats_test scan/formats_test.cpp)
 
 # Every scan of the real CARMEN logs, in a binary of its own (it replaces the global operator new).

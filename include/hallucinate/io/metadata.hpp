@@ -108,7 +108,7 @@ Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) no
   };
 
   Status s;
-  if (!(s = check_int("beams", S::beams))) return s;
+  if (!(s = check_int("beams", S::trained_beams))) return s;
   if (!(s = check_int("kernel", S::kernel))) return s;
   if (!(s = check_int("stride", S::stride))) return s;
   if (!(s = check_list("channels", [](int i) { return S::out_channels(i); }))) return s;

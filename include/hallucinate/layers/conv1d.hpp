@@ -8,7 +8,10 @@
 
 namespace hallucinate {
 
-template <class T, int In, int Out, int Kernel, int Stride, int Padding, int LengthIn>
+// LengthOut is PyTorch's for zero padding; a ring (ring.hpp) passes LengthIn / Stride and fills the
+// margins with the rows from the other end instead of zeros.
+template <class T, int In, int Out, int Kernel, int Stride, int Padding, int LengthIn,
+          int LengthOut = (LengthIn + 2 * Padding - Kernel) / Stride + 1>
 struct Conv1dLayer {
   static_assert(Kernel <= Phase::max_taps, "hallucinate: kernel larger than Phase::max_taps");
   static constexpr int in_channels = In;
@@ -17,9 +20,9 @@ struct Conv1dLayer {
   static constexpr int stride = Stride;
   static constexpr int padding = Padding;
   static constexpr int length_in = LengthIn;
-  static constexpr int length_out = (LengthIn + 2 * Padding - Kernel) / Stride + 1;
+  static constexpr int length_out = LengthOut;
   static constexpr bool transposed = false;
-  // Input rows read outside [0, length_in): they must exist and be zero.
+  // Input rows read outside [0, length_in): they must exist and hold the padding.
   static constexpr int margin_left = Padding;
   static constexpr int last_row_read = (length_out - 1) * Stride + Kernel - 1 - Padding;
   static constexpr int margin_right = last_row_read > LengthIn - 1 ? last_row_read - (LengthIn - 1) : 0;

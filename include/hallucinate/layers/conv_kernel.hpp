@@ -138,36 +138,41 @@ HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, 
   }
 }
 
-template <class L, int P, bool Relu, bool Skip, class T>
+// Positions [U0, U1) of phase P.
+template <class L, int P, int U0, int U1, bool Relu, bool Skip, class T>
 HALLUCINATE_INLINE void run_phase(const L& layer, const T* x, T* y, const T* add) noexcept {
   constexpr Phase ph = L::phase(P);
+  constexpr int count = U1 - U0;
   constexpr int out_vectors = L::out_channels / simd::lanes<T>;
-  constexpr Blocking b = choose_blocking(ph.count, out_vectors, simd::registers);
-  constexpr int full = ph.count / b.positions, tail = ph.count % b.positions;
+  constexpr Blocking b = choose_blocking(count, out_vectors, simd::registers);
+  constexpr int full = count > 0 ? count / b.positions : 0, tail = count > 0 ? count % b.positions : 0;
   constexpr int ob = out_vectors % 2 == 0 ? 2 : 1;  // reuse kernel: taps x OB weights live in registers
   constexpr int reuse_tb_max = (simd::registers - 2 - ph.taps * ob) / ob;
   constexpr int reuse_tb = reuse_tb_max < 16 ? reuse_tb_max : 16;
-  if constexpr (out_vectors <= HALLUCINATE_REUSE_MAX_VECTORS && ph.taps > 1 && reuse_tb >= 4) {
-    constexpr int n = ph.count / reuse_tb, rest = ph.count % reuse_tb;
-    for (int v0 = 0; v0 < out_vectors; v0 += ob) {
-      for (int k = 0; k < n; ++k) block_reuse<L, P, reuse_tb, ob, Relu, Skip>(layer, k * reuse_tb, v0, x, y, add);
-      if constexpr (rest > 0) block_reuse<L, P, rest, ob, Relu, Skip>(layer, n * reuse_tb, v0, x, y, add);
-    }
+  if constexpr (count <= 0) {
     return;
-  }
-  for (int v0 = 0; v0 < out_vectors; v0 += b.vectors) {
-    for (int n = 0; n < full; ++n) block<L, P, b.positions, b.vectors, Relu, Skip>(layer, n * b.positions, v0, x, y, add);
-    if constexpr (tail > 0) block<L, P, tail, b.vectors, Relu, Skip>(layer, full * b.positions, v0, x, y, add);
+  } else if constexpr (out_vectors <= HALLUCINATE_REUSE_MAX_VECTORS && ph.taps > 1 && reuse_tb >= 4) {
+    constexpr int n = count / reuse_tb, rest = count % reuse_tb;
+    for (int v0 = 0; v0 < out_vectors; v0 += ob) {
+      for (int k = 0; k < n; ++k) block_reuse<L, P, reuse_tb, ob, Relu, Skip>(layer, U0 + k * reuse_tb, v0, x, y, add);
+      if constexpr (rest > 0) block_reuse<L, P, rest, ob, Relu, Skip>(layer, U0 + n * reuse_tb, v0, x, y, add);
+    }
+  } else {
+    for (int v0 = 0; v0 < out_vectors; v0 += b.vectors) {
+      for (int n = 0; n < full; ++n)
+        block<L, P, b.positions, b.vectors, Relu, Skip>(layer, U0 + n * b.positions, v0, x, y, add);
+      if constexpr (tail > 0) block<L, P, tail, b.vectors, Relu, Skip>(layer, U0 + full * b.positions, v0, x, y, add);
+    }
   }
 }
 
 // One output channel (the decoder's last layer): the input channels are the vector dimension.
-template <class L, int P, class T>
+template <class L, int P, int U0, int U1, class T>
 HALLUCINATE_INLINE void run_phase_single_output(const L& layer, const T* x, T* y) noexcept {
   using V = simd::vec<T>;
   constexpr int W = simd::lanes<T>, In = L::in_channels;
   constexpr Phase ph = L::phase(P);
-  for (int u = 0; u < ph.count; ++u) {
+  for (int u = U0; u < U1; ++u) {
     V acc = V{};
     for (int q = 0; q < ph.taps; ++q) {
       const T* xr = x + (u * L::in_step + ph.offset[q]) * In;
@@ -180,11 +185,11 @@ HALLUCINATE_INLINE void run_phase_single_output(const L& layer, const T* x, T* y
 #endif
 
 // The portable fallback, and the path for channel counts that are not a multiple of the vector width.
-template <class L, int P, bool Relu, bool Skip, class T>
+template <class L, int P, int U0, int U1, bool Relu, bool Skip, class T>
 inline void run_phase_plain(const L& layer, const T* x, T* y, const T* add) noexcept {
   constexpr int In = L::in_channels, Out = L::out_channels;
   constexpr Phase ph = L::phase(P);
-  for (int u = 0; u < ph.count; ++u) {
+  for (int u = U0; u < U1; ++u) {
     T acc[Out];
     for (int o = 0; o < Out; ++o) acc[o] = layer.bias[static_cast<std::size_t>(o)];
     for (int q = 0; q < ph.taps; ++q) {
@@ -203,27 +208,48 @@ inline void run_phase_plain(const L& layer, const T* x, T* y, const T* add) noex
   }
 }
 
-template <class L, bool Relu, bool Skip, class T, int... P>
+// The positions of phase P whose output rows t = first + out_step * u fall in part Part of Parts
+// of the output: rows [Part * length_out / Parts, (Part + 1) * length_out / Parts).
+template <class L, int P, int Part, int Parts>
+struct part_of_phase {
+  static constexpr Phase ph = L::phase(P);
+  static constexpr int position_at(int row) {
+    const int d = row - ph.first;
+    const int u = d <= 0 ? 0 : (d + L::out_step - 1) / L::out_step;
+    return u < ph.count ? u : ph.count;
+  }
+  static constexpr int begin = position_at(Part * L::length_out / Parts);
+  static constexpr int end = position_at((Part + 1) * L::length_out / Parts);
+};
+
+template <class L, bool Relu, bool Skip, int Part, int Parts, class T, int... P>
 inline void run_phases(const L& layer, const T* x, T* y, const T* add, std::integer_sequence<int, P...>) noexcept {
 #if HALLUCINATE_SIMD
   constexpr int W = simd::lanes<T>;
   if constexpr (L::out_channels % W == 0) {
-    (run_phase<L, P, Relu, Skip>(layer, x, y, add), ...);
+    (run_phase<L, P, part_of_phase<L, P, Part, Parts>::begin, part_of_phase<L, P, Part, Parts>::end, Relu, Skip>(
+         layer, x, y, add),
+     ...);
     return;
   } else if constexpr (L::out_channels == 1 && L::in_channels % W == 0 && !Relu && !Skip) {
-    (run_phase_single_output<L, P>(layer, x, y), ...);
+    (run_phase_single_output<L, P, part_of_phase<L, P, Part, Parts>::begin, part_of_phase<L, P, Part, Parts>::end>(
+         layer, x, y),
+     ...);
     return;
   }
 #endif
-  (run_phase_plain<L, P, Relu, Skip>(layer, x, y, add), ...);
+  (run_phase_plain<L, P, part_of_phase<L, P, Part, Parts>::begin, part_of_phase<L, P, Part, Parts>::end, Relu, Skip>(
+       layer, x, y, add),
+   ...);
 }
 
 }  // namespace kernel
 
-// y = [relu](layer(x)) [+ add]; x, y, add point at row 0 of position-major buffers.
-template <bool Relu, bool Skip, class L, class T>
+// y = [relu](layer(x)) [+ add] for output rows [Part * length_out / Parts, (Part + 1) * length_out / Parts);
+// x, y, add point at row 0 of position-major buffers.
+template <bool Relu, bool Skip, int Part = 0, int Parts = 1, class L, class T>
 inline void convolve(const L& layer, const T* x, T* y, const T* add) noexcept {
-  kernel::run_phases<L, Relu, Skip>(layer, x, y, add, std::make_integer_sequence<int, L::phase_count>{});
+  kernel::run_phases<L, Relu, Skip, Part, Parts>(layer, x, y, add, std::make_integer_sequence<int, L::phase_count>{});
 }
 
 }  // namespace hallucinate

@@ -8,7 +8,9 @@
 
 namespace hallucinate {
 
-template <class T, int In, int Out, int Kernel, int Stride, int Padding, int OutputPadding, int LengthIn>
+// LengthOut is PyTorch's; a ring (ring.hpp) passes LengthIn * Stride.
+template <class T, int In, int Out, int Kernel, int Stride, int Padding, int OutputPadding, int LengthIn,
+          int LengthOut = (LengthIn - 1) * Stride - 2 * Padding + (Kernel - 1) + OutputPadding + 1>
 struct ConvTranspose1dLayer {
   static_assert(Kernel <= Phase::max_taps, "hallucinate: kernel larger than Phase::max_taps");
   static constexpr int in_channels = In;
@@ -18,7 +20,7 @@ struct ConvTranspose1dLayer {
   static constexpr int padding = Padding;
   static constexpr int output_padding = OutputPadding;
   static constexpr int length_in = LengthIn;
-  static constexpr int length_out = (LengthIn - 1) * Stride - 2 * Padding + (Kernel - 1) + OutputPadding + 1;
+  static constexpr int length_out = LengthOut;
   static constexpr bool transposed = true;
 
   // Polyphase: outputs t = r + stride * u gather input rows u + (r + padding - k) / stride through the

@@ -1,6 +1,8 @@
 // Hallucinator: a laser scan (or several lasers merged into a 360 degree ring) in, a scan of the same
 // geometry out, with the obstacles the network infers. configure() checks and plans once; process()
-// is noexcept, allocation-free and cannot fail.
+// is noexcept, allocation-free and cannot fail. With a window spec (e.g. DefaultSpec) the network
+// runs on overlapping, blended windows; with a ring spec (ring.hpp, e.g. DefaultRingSpec) it runs once
+// round the whole ring, which must then have exactly the ring's beam count.
 #pragma once
 
 #include <array>
@@ -42,11 +44,22 @@ struct Report {
   int closer = 0;        // output beams nearer than the input said (hallucinated obstacles)
 };
 
+// How process() runs the network: on the calling thread. hallucinate::SecondCore (parallel.hpp)
+// has the same infer() and splits each inference over two cores.
+struct OneCore {
+  template <class Net>
+  void infer(const Net& net, const typename Net::scalar* in, typename Net::scalar* out,
+             typename Net::Workspace& ws) noexcept {
+    net.infer(in, out, ws);
+  }
+};
+
 template <class Spec, int MaxBeams = 2048, int MaxLasers = 3>
 class Hallucinator {
  public:
   using Net = Network<Spec>;
   using scalar = typename Spec::scalar;
+  static constexpr bool ring_network = Spec::ring;
   static constexpr int window_beams = Net::beams;
   static constexpr int max_beams = MaxBeams;  // input beams over all lasers, and grid beams
   static constexpr int max_lasers = MaxLasers;
@@ -113,8 +126,18 @@ class Hallucinator {
       return Status::error(StatusCode::bad_argument,
                            "the model grid needs %d beams at %.3f deg, more than the capacity MaxBeams = %d",
                            grid_.beams, m / degrees, MaxBeams);
-    const int overlap = options.overlap < 0 ? window_beams / 2 : options.overlap;
-    if (!(s = windows_.plan(grid_.beams, options.ring, overlap, options.align_windows ? total_stride() : 1))) return s;
+    if constexpr (ring_network) {
+      if (!options.ring || grid_.beams != Net::beams)
+        return Status::error(StatusCode::bad_argument,
+                             "this Hallucinator's ring network covers 360 deg in %d beams; the options give %s%d "
+                             "beams at %.4f deg",
+                             Net::beams, options.ring ? "a ring of " : "no ring (options.ring = false) but ",
+                             grid_.beams, m / degrees);
+    } else {
+      const int overlap = options.overlap < 0 ? window_beams / 2 : options.overlap;
+      if (!(s = windows_.plan(grid_.beams, options.ring, overlap, options.align_windows ? total_stride() : 1)))
+        return s;
+    }
 
     for (int j = 0; j < grid_.beams; ++j) covered_[at(j)] = false;
     for (int l = 0; l < count; ++l) {
@@ -145,6 +168,10 @@ class Hallucinator {
   Report process(const R* ranges, R* out, Workspace& ws) const noexcept {
     return process(&ranges, &out, ws);
   }
+  template <class R, class Cores>
+  Report process(const R* ranges, R* out, Workspace& ws, Cores& cores) const noexcept {
+    return process(&ranges, &out, ws, cores);
+  }
   template <class R>
   Report process(const ScanView<R>& laser, R* out, Workspace& ws) const noexcept {
     return process(laser.ranges, out, ws);
@@ -152,13 +179,24 @@ class Hallucinator {
   // Several lasers: ranges[l] and out[l] for each configured laser l.
   template <class R>
   Report process(const R* const* ranges, R* const* out, Workspace& ws) const noexcept {
+    OneCore here;
+    return process(ranges, out, ws, here);
+  }
+  // The same, with the network run by `cores` (OneCore, or a SecondCore to use two cores).
+  template <class R, class Cores>
+  Report process(const R* const* ranges, R* const* out, Workspace& ws, Cores& cores) const noexcept {
     Report report;
     if (!configured_) return report;  // configure() returned an error the caller ignored: write nothing
     const scalar s = net_->max_range();
     ws.offset_ = offset_;
     sanitise_all(ranges, s, ws, report);
     fill_grid(ws);
-    run_windows(s, ws);
+    if constexpr (ring_network) {
+      cores.infer(*net_, ws.grid_in_.data(), ws.grid_out_.data(), ws.net_);
+      for (int j = 0; j < Net::beams; ++j) ws.grid_out_[at(j)] *= s;
+    } else {
+      run_windows(s, ws, cores);
+    }
     fuse_all(ranges, out, s, ws, report);
     return report;
   }
@@ -183,9 +221,11 @@ class Hallucinator {
                            "%d lasers need options.ring = true: several lasers merge into a 360 degree ring", count);
     Status s = o.sanitising.check();
     if (!s) return s;
-    if (!(o.model_increment > 0.0) || !std::isfinite(o.model_increment) || o.model_increment > pi / Net::beams)
-      return Status::error(StatusCode::bad_argument, "model_increment %g rad: must be in (0, pi/%d]",
-                           o.model_increment, Net::beams);
+    // A window spans at most 180 degrees, a ring network exactly 360.
+    constexpr int span = ring_network ? 2 : 1;
+    if (!(o.model_increment > 0.0) || !std::isfinite(o.model_increment) || o.model_increment > span * pi / Net::beams)
+      return Status::error(StatusCode::bad_argument, "model_increment %g rad: must be in (0, %d pi/%d]",
+                           o.model_increment, span, Net::beams);
     if (o.ring) {
       const double beams = 2.0 * pi / o.model_increment;
       if (std::fabs(beams - std::round(beams)) > 1e-6 * beams)
@@ -263,12 +303,13 @@ class Hallucinator {
     }
   }
 
-  void run_windows(scalar s, Workspace& ws) const noexcept {
+  template <class Cores>
+  void run_windows(scalar s, Workspace& ws, Cores& cores) const noexcept {
     constexpr int n = Net::beams;
     for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] = scalar(0);
     for (int w = 0; w < windows_.count; ++w) {
       for (int t = 0; t < n; ++t) ws.window_in_[at(t)] = ws.grid_in_[at(windows_.beam(w, t))];
-      net_->infer(ws.window_in_.data(), ws.window_out_.data(), ws.net_);
+      cores.infer(*net_, ws.window_in_.data(), ws.window_out_.data(), ws.net_);
       for (int t = 0; t < n; ++t) ws.grid_out_[at(windows_.beam(w, t))] += windows_.weight[at(t)] * ws.window_out_[at(t)];
     }
     for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] *= windows_.inverse_weight_sum[at(j)] * s;

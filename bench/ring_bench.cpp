@@ -1,0 +1,111 @@
+// A full 360 degree scan through the scan front end: three 270 degree lasers of 541 beams (0.5 deg)
+// at yaws 0, 120 and 240 deg, sanitised, merged into a ring of 720 beams, hallucinated and fused back
+// into the three lasers' scans. Three ways, in the same run as the single scan:
+//   BM_Ring360/cores:1  the ring network (ring.hpp), one pass round the circle, this thread only;
+//   BM_Ring360/cores:2  the same split over two cores (SecondCore); its time is wall time;
+//   BM_Ring360Windows   126-beam windows with half-window overlap and blending (the window spec).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <hallucinate/hallucinate.hpp>
+#include <hallucinate/parallel.hpp>
+#include <hallucinate/scan/scan.hpp>
+
+#include "../tests/support/files.hpp"
+#include "peak.hpp"
+
+namespace hallucinate::bench {
+namespace {
+
+constexpr int lasers = 3, beams_per_laser = 541;
+
+struct Robot {
+  scan::Laser laser[lasers];
+  std::vector<float> ranges[lasers], out[lasers];
+  const float* in_ptr[lasers];
+  float* out_ptr[lasers];
+  Robot() {
+    for (int l = 0; l < lasers; ++l) {
+      scan::ScanGeometry& g = laser[l].geometry;
+      g.angle_min = float(-135 * scan::degrees);
+      g.angle_increment = float(0.5 * scan::degrees);
+      g.angle_max = float(g.angle_min + (beams_per_laser - 1) * double(g.angle_increment));
+      g.range_min = 0.05f;
+      g.range_max = 29.0f;
+      g.count = beams_per_laser;
+      laser[l].yaw = l * 120 * scan::degrees;
+      ranges[l].resize(beams_per_laser);
+      out[l].resize(beams_per_laser);
+      for (int k = 0; k < beams_per_laser; ++k) {  // a room, table legs, and the usual invalid readings
+        float r = 2.0f + 1.5f * float(std::fabs(std::sin(0.013 * (k + 200 * l))));
+        if (k % 37 == 0) r = 0.8f;
+        if (k % 53 == 0) r = std::numeric_limits<float>::quiet_NaN();
+        if (k % 71 == 0) r = std::numeric_limits<float>::infinity();
+        ranges[l][std::size_t(k)] = r;
+      }
+      in_ptr[l] = ranges[l].data();
+      out_ptr[l] = out[l].data();
+    }
+  }
+};
+
+template <class S>
+const Network<S>& network() {
+  static const std::unique_ptr<Network<S>> net = [] {
+    auto n = std::make_unique<Network<S>>();
+    (void)io::load_safetensors_file(test::golden("authors_add_g2.safetensors").c_str(), *n);
+    return n;
+  }();
+  return *net;
+}
+
+template <class S>
+void run(benchmark::State& state, bool two_cores) {
+  using H = scan::Hallucinator<S, 2048, lasers>;
+  auto robot = std::make_unique<Robot>();
+  auto h = std::make_unique<H>(network<S>());
+  auto ws = std::make_unique<typename H::Workspace>();
+  scan::Options options;
+  options.ring = true;
+  const Status s = h->configure(robot->laser, lasers, options);
+  if (!s) {
+    state.SkipWithError(s.message());
+    return;
+  }
+  std::unique_ptr<SecondCore> second = two_cores ? std::make_unique<SecondCore>() : nullptr;
+  scan::OneCore here;
+  const double start = cpu_seconds();
+  for (auto _ : state) {
+    if (second) {
+      h->process(robot->in_ptr, robot->out_ptr, *ws, *second);
+    } else {
+      h->process(robot->in_ptr, robot->out_ptr, *ws, here);
+    }
+    benchmark::DoNotOptimize(robot->out[0].data());
+    benchmark::ClobberMemory();
+  }
+  const double cpu = cpu_seconds() - start;
+  const double passes = S::ring ? 1.0 : double(h->windows().count);
+  state.counters["network_passes"] = passes;
+  state.counters["ring_beams"] = h->grid().beams;
+  if (!two_cores) {
+    const double gflops = double(state.iterations()) * passes * 2.0 * double(S::multiply_adds()) / cpu * 1e-9;
+    state.counters["GFLOPs"] = gflops;
+    state.counters["efficiency"] = gflops / measured_peak_gflops();
+  }
+}
+
+void BM_Ring360(benchmark::State& state) { run<DefaultRingSpec>(state, state.range(0) == 2); }
+BENCHMARK(BM_Ring360)->ArgName("cores")->Arg(1)->Unit(benchmark::kMicrosecond);
+// Two threads: the latency is wall time (the caller's CPU time would hide a late helper).
+BENCHMARK(BM_Ring360)->ArgName("cores")->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+void BM_Ring360Windows(benchmark::State& state) { run<DefaultSpec>(state, false); }
+BENCHMARK(BM_Ring360Windows)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace hallucinate::bench

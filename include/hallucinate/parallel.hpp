@@ -1,0 +1,161 @@
+// SecondCore: one helper thread that computes half of every inference (Network::infer_part 1 of 2)
+// while the caller computes the other half, for a ring of 720 beams or any network too slow for one
+// core. Set-up (the constructor starts the thread) allocates; infer() and hallucinate() do not, and
+// give the same bits as Network::infer. The two halves meet between layers (8 meetings for the
+// default shape) by spinning on one atomic counter; a partner that is late (descheduled on a busy
+// machine) makes the other yield its core instead of burning it. Between scans the helper spins for
+// `idle_spin` and then sleeps on a condition variable, so it costs no core at 25 Hz; waking it takes
+// the kernel's wake-up latency, which the caller can hide by calling wake() when a scan is expected.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+namespace hallucinate {
+
+namespace detail {
+inline void cpu_relax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  __asm__ __volatile__("yield");
+#endif
+}
+}  // namespace detail
+
+class SecondCore {
+ public:
+  explicit SecondCore(std::chrono::microseconds idle_spin = std::chrono::microseconds(200))
+      : idle_spin_(idle_spin), helper_([this] { serve(); }) {}
+  ~SecondCore() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_.store(true);
+    }
+    wake_.notify_one();
+    helper_.join();
+  }
+  SecondCore(const SecondCore&) = delete;
+  SecondCore& operator=(const SecondCore&) = delete;
+
+  // Scaled in, scaled out, as Network::infer; `ws` is used by both threads for this call. One caller
+  // thread per SecondCore.
+  template <class Net>
+  void infer(const Net& net, const typename Net::scalar* in, typename Net::scalar* out,
+             typename Net::Workspace& ws) noexcept {
+    run<Net, false>(net, in, out, ws);
+  }
+  // Metres in, metres out, as Network::hallucinate.
+  template <class Net>
+  void hallucinate(const Net& net, const typename Net::scalar* in, typename Net::scalar* out,
+                   typename Net::Workspace& ws) noexcept {
+    run<Net, true>(net, in, out, ws);
+  }
+  // Starts the helper spinning again (e.g. shortly before the next scan is due).
+  void wake() noexcept { notify(); }
+
+ private:
+  // The caller's and the helper's meetings; each side counts its own calls.
+  struct Meet {
+    std::atomic<unsigned long>* arrived;
+    unsigned long target;
+    void operator()() noexcept {
+      target += 2;
+      arrived->fetch_add(1, std::memory_order_acq_rel);
+      for (int spins = 0; arrived->load(std::memory_order_acquire) < target; ++spins) {
+        if (spins < 4096) {
+          detail::cpu_relax();
+        } else {
+          std::this_thread::yield();
+        }
+      }
+    }
+  };
+
+  struct Job {
+    void (*part)(const Job&, Meet&) noexcept = nullptr;
+    const void* net = nullptr;
+    const void* in = nullptr;
+    void* out = nullptr;
+    void* ws = nullptr;
+  };
+
+  template <class Net, bool Metres, int Part>
+  static void run_part(const Job& job, Meet& meet) noexcept {
+    const Net& net = *static_cast<const Net*>(job.net);
+    using T = typename Net::scalar;
+    const T* in = static_cast<const T*>(job.in);
+    T* out = static_cast<T*>(job.out);
+    auto& ws = *static_cast<typename Net::Workspace*>(job.ws);
+    if constexpr (Metres) {
+      net.template hallucinate_part<Part, 2>(in, out, ws, meet);
+    } else {
+      net.template infer_part<Part, 2>(in, out, ws, meet);
+    }
+  }
+
+  template <class Net, bool Metres>
+  void run(const Net& net, const typename Net::scalar* in, typename Net::scalar* out,
+           typename Net::Workspace& ws) noexcept {
+    job_.part = &run_part<Net, Metres, 1>;
+    job_.net = &net;
+    job_.in = in;
+    job_.out = out;
+    job_.ws = &ws;
+    const unsigned long ticket = posted_.load(std::memory_order_relaxed) + 1;
+    posted_.store(ticket, std::memory_order_seq_cst);  // publishes job_
+    if (sleeping_.load(std::memory_order_seq_cst)) notify();
+    Meet meet{&arrived_, caller_target_};
+    run_part<Net, Metres, 0>(job_, meet);
+    caller_target_ = meet.target;
+    for (int spins = 0; finished_.load(std::memory_order_acquire) != ticket; ++spins) {
+      if (spins < 4096) {
+        detail::cpu_relax();
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+
+  void notify() noexcept {
+    { std::lock_guard<std::mutex> lock(mutex_); }
+    wake_.notify_one();
+  }
+
+  void serve() noexcept {
+    unsigned long seen = 0, target = 0;
+    for (;;) {
+      const auto spin_until = std::chrono::steady_clock::now() + idle_spin_;
+      int spins = 0;
+      while (posted_.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_acquire)) {
+        detail::cpu_relax();
+        if (++spins % 256 == 0 && std::chrono::steady_clock::now() > spin_until) {
+          std::unique_lock<std::mutex> lock(mutex_);
+          sleeping_.store(true, std::memory_order_seq_cst);
+          wake_.wait(lock, [&] { return posted_.load(std::memory_order_seq_cst) != seen || stop_.load(); });
+          sleeping_.store(false, std::memory_order_seq_cst);
+        }
+      }
+      if (stop_.load(std::memory_order_acquire)) return;
+      seen = posted_.load(std::memory_order_acquire);
+      Meet meet{&arrived_, target};
+      job_.part(job_, meet);
+      target = meet.target;
+      finished_.store(seen, std::memory_order_release);
+    }
+  }
+
+  std::chrono::microseconds idle_spin_;
+  Job job_{};
+  std::atomic<unsigned long> posted_{0}, finished_{0}, arrived_{0};
+  unsigned long caller_target_ = 0;
+  std::atomic<bool> sleeping_{false}, stop_{false};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::thread helper_;  // last: starts after every member above exists
+};
+
+}  // namespace hallucinate
