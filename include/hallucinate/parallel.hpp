@@ -2,7 +2,7 @@
 // while the caller computes the other half, for a ring of 720 beams or any network too slow for one
 // core. Set-up (the constructor starts the thread) allocates; infer() and hallucinate() do not, and
 // give the same bits as Network::infer. The two halves meet between layers (8 meetings for the
-// default shape) by spinning on one atomic counter; a partner that is late (descheduled on a busy
+// default shape) by spinning on two counters; a partner that is late (descheduled on a busy
 // machine) makes the other yield its core instead of burning it. Between scans the helper spins for
 // `idle_spin` and then sleeps on a condition variable, so it costs no core at 25 Hz; waking it takes
 // the kernel's wake-up latency, which the caller can hide by calling wake() when a scan is expected.
@@ -58,20 +58,29 @@ class SecondCore {
   void wake() noexcept { notify(); }
 
  private:
-  // The caller's and the helper's meetings; each side counts its own calls.
-  struct Meet {
-    std::atomic<unsigned long>* arrived;
-    unsigned long target;
-    void operator()() noexcept {
-      target += 2;
-      arrived->fetch_add(1, std::memory_order_acq_rel);
-      for (int spins = 0; arrived->load(std::memory_order_acquire) < target; ++spins) {
-        if (spins < 4096) {
-          detail::cpu_relax();
-        } else {
-          std::this_thread::yield();
-        }
+  // A counter on a cache line of its own, written by one thread only: at a meeting each side bumps
+  // its own and waits for the other's, so the line it waits on moves once per meeting (a shared
+  // counter both sides increment would bounce three times).
+  struct alignas(64) Counter {
+    std::atomic<unsigned long> value{0};
+  };
+  static void wait_until(const std::atomic<unsigned long>& v, unsigned long at_least) noexcept {
+    for (int spins = 0; v.load(std::memory_order_acquire) < at_least; ++spins) {
+      if (spins < 1024) {
+        detail::cpu_relax();
+      } else {
+        std::this_thread::yield();  // the partner was descheduled: let it run
       }
+    }
+  }
+  struct Meet {
+    Counter* mine;
+    const Counter* other;
+    unsigned long count;
+    void operator()() noexcept {
+      ++count;
+      mine->value.store(count, std::memory_order_release);
+      wait_until(other->value, count);
     }
   };
 
@@ -105,19 +114,12 @@ class SecondCore {
     job_.in = in;
     job_.out = out;
     job_.ws = &ws;
-    const unsigned long ticket = posted_.load(std::memory_order_relaxed) + 1;
-    posted_.store(ticket, std::memory_order_seq_cst);  // publishes job_
+    const unsigned long ticket = posted_.value.load(std::memory_order_relaxed) + 1;
+    posted_.value.store(ticket, std::memory_order_seq_cst);  // publishes job_
     if (sleeping_.load(std::memory_order_seq_cst)) notify();
-    Meet meet{&arrived_, caller_target_};
+    Meet meet{&caller_met_, &helper_met_, caller_met_.value.load(std::memory_order_relaxed)};
     run_part<Net, Metres, 0>(job_, meet);
-    caller_target_ = meet.target;
-    for (int spins = 0; finished_.load(std::memory_order_acquire) != ticket; ++spins) {
-      if (spins < 4096) {
-        detail::cpu_relax();
-      } else {
-        std::this_thread::yield();
-      }
-    }
+    wait_until(finished_.value, ticket);
   }
 
   void notify() noexcept {
@@ -126,32 +128,31 @@ class SecondCore {
   }
 
   void serve() noexcept {
-    unsigned long seen = 0, target = 0;
+    unsigned long seen = 0;
     for (;;) {
       const auto spin_until = std::chrono::steady_clock::now() + idle_spin_;
       int spins = 0;
-      while (posted_.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_acquire)) {
+      while (posted_.value.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_acquire)) {
         detail::cpu_relax();
         if (++spins % 256 == 0 && std::chrono::steady_clock::now() > spin_until) {
           std::unique_lock<std::mutex> lock(mutex_);
           sleeping_.store(true, std::memory_order_seq_cst);
-          wake_.wait(lock, [&] { return posted_.load(std::memory_order_seq_cst) != seen || stop_.load(); });
+          wake_.wait(lock, [&] { return posted_.value.load(std::memory_order_seq_cst) != seen || stop_.load(); });
           sleeping_.store(false, std::memory_order_seq_cst);
         }
       }
       if (stop_.load(std::memory_order_acquire)) return;
-      seen = posted_.load(std::memory_order_acquire);
-      Meet meet{&arrived_, target};
+      seen = posted_.value.load(std::memory_order_acquire);
+      Meet meet{&helper_met_, &caller_met_, helper_met_.value.load(std::memory_order_relaxed)};
       job_.part(job_, meet);
-      target = meet.target;
-      finished_.store(seen, std::memory_order_release);
+      finished_.value.store(seen, std::memory_order_release);
     }
   }
 
   std::chrono::microseconds idle_spin_;
   Job job_{};
-  std::atomic<unsigned long> posted_{0}, finished_{0}, arrived_{0};
-  unsigned long caller_target_ = 0;
+  Counter posted_, finished_;        // jobs handed to the helper, jobs it has finished
+  Counter caller_met_, helper_met_;  // meetings each side has reached, over all jobs
   std::atomic<bool> sleeping_{false}, stop_{false};
   std::mutex mutex_;
   std::condition_variable wake_;
