@@ -56,6 +56,8 @@ class SecondCore {
   }
   // Starts the helper spinning again (e.g. shortly before the next scan is due).
   void wake() noexcept { notify(); }
+  // The helper thread, e.g. to give it the control loop's real-time priority (pthread_setschedparam).
+  std::thread::native_handle_type helper_thread() { return helper_.native_handle(); }
 
  private:
   // A counter on a cache line of its own, written by one thread only: at a meeting each side bumps
