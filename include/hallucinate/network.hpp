@@ -52,8 +52,11 @@ namespace detail {
 template <class To, class From, int... l>
 void copy_layers(const Network<From>& from, Network<To>& to, std::integer_sequence<int, l...>) noexcept {
   auto one = [&](auto& dst, const auto& src) {
-    static_assert(sizeof(dst.weight) == sizeof(src.weight) && sizeof(dst.bias) == sizeof(src.bias),
-                  "hallucinate: copy_weights needs layers of the same shape");
+    using D = std::decay_t<decltype(dst)>;
+    using F = std::decay_t<decltype(src)>;
+    static_assert(D::in_channels == F::in_channels && D::out_channels == F::out_channels && D::kernel == F::kernel &&
+                      D::stride == F::stride && D::transposed == F::transposed,
+                  "hallucinate: copy_weights needs layers of the same channels, kernel and stride");
     dst.weight = src.weight;
     dst.bias = src.bias;
   };
