@@ -184,7 +184,7 @@ class Backprop {
     forward_layers(w, t, std::make_integer_sequence<int, L>{});
     head(w, t);
     backward_layers(w, t, std::make_integer_sequence<int, L>{});
-    pool_.barrier();
+    pool_.barrier(t);
     // Gradient sum in thread order, then the optimiser, each thread on its own slice.
     const std::size_t n = layout::total();
     const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(pool_.size());
@@ -283,7 +283,7 @@ class Backprop {
     }
     // Meanwhile one thread rebuilds this layer's transposed weights for the coming backward pass.
     if (l % pool_.size() == t && transposed_stale_) transpose<l>();
-    pool_.barrier();
+    pool_.barrier(t);
     const double n = static_cast<double>(batch_) * G::length_out;
     double mean[Out], var[Out];
     combine(4 * l, Out, mean);
@@ -330,7 +330,7 @@ class Backprop {
         sum += static_cast<double>(d) * d;
       }
     s[0] = sum;
-    pool_.barrier();
+    pool_.barrier(t);
     double total = 0.0;
     combine(4 * L, 1, &total);
     loss_ = std::sqrt(total / (static_cast<double>(batch_) * beams));
@@ -399,7 +399,7 @@ class Backprop {
         s2[o] += p2[o];
       }
     }
-    pool_.barrier();
+    pool_.barrier(t);
     double sum_dh[Out], sum_dh_xhat[Out];
     combine(4 * l + 2, Out, sum_dh);
     combine(4 * l + 3, Out, sum_dh_xhat);

@@ -14,7 +14,7 @@ namespace hallucinate::train {
 
 class WorkerPool {
  public:
-  explicit WorkerPool(int threads) : size_(threads < 1 ? 1 : threads) {
+  explicit WorkerPool(int threads) : size_(threads < 1 ? 1 : threads), arrivals_(static_cast<std::size_t>(size_)) {
     for (int t = 1; t < size_; ++t) threads_.emplace_back([this, t] { serve(t); });
   }
   ~WorkerPool() {
@@ -48,31 +48,46 @@ class WorkerPool {
     wait_until([&] { return done_.load(std::memory_order_acquire) == size_ - 1; });
   }
 
-  // Inside a job: returns once every thread of the team has arrived. A waiter spins for some tens
-  // of microseconds (longer than the usual imbalance between threads, shorter than a wake-up
-  // through the kernel costs when repeated ~20 times per batch), then sleeps, so that on a busy machine it
-  // hands its core to the thread it is waiting for instead of competing with it.
-  void barrier() {
+  // Inside a job (thread t): returns once every thread of the team has arrived. Each thread counts
+  // its arrivals on a cache line of its own and waits until every other count has caught up, so
+  // a barrier costs one line transfer per partner instead of a shared counter bouncing between
+  // all of them. A waiter spins for some tens of microseconds (longer than the usual imbalance,
+  // shorter than a wake-up through the kernel costs when repeated ~20 times per batch), then
+  // sleeps, so that on a busy machine it hands its core to the thread it is waiting for.
+  void barrier(int t) {
     if (size_ == 1) return;
-    const unsigned phase = phase_.load();
-    if (arrived_.fetch_add(1) == size_ - 1) {
-      arrived_.store(0);
-      phase_.store(phase + 1);
-      if (sleepers_.load() > 0) {
-        { std::lock_guard<std::mutex> lock(barrier_mutex_); }
-        barrier_wake_.notify_all();
-      }
-      return;
+    const unsigned long target = arrivals_[static_cast<std::size_t>(t)].value.load(std::memory_order_relaxed) + 1;
+    arrivals_[static_cast<std::size_t>(t)].value.store(target, std::memory_order_seq_cst);
+    if (sleepers_.value.load(std::memory_order_seq_cst) > 0) {
+      { std::lock_guard<std::mutex> lock(barrier_mutex_); }
+      barrier_wake_.notify_all();
     }
-    for (int spin = 0; spin < 100000; ++spin)
-      if (phase_.load(std::memory_order_acquire) != phase) return;
+    auto all_arrived = [&] {
+      for (int u = 0; u < size_; ++u)
+        if (arrivals_[static_cast<std::size_t>(u)].value.load(std::memory_order_acquire) < target) return false;
+      return true;
+    };
+    for (int spin = 0; spin < 20000; ++spin) {
+      if (all_arrived()) return;
+      relax();
+    }
     std::unique_lock<std::mutex> lock(barrier_mutex_);
-    sleepers_.fetch_add(1);
-    barrier_wake_.wait(lock, [&] { return phase_.load() != phase; });
-    sleepers_.fetch_sub(1);
+    sleepers_.value.fetch_add(1, std::memory_order_seq_cst);
+    barrier_wake_.wait(lock, all_arrived);
+    sleepers_.value.fetch_sub(1, std::memory_order_seq_cst);
   }
 
  private:
+  struct alignas(64) Slot {
+    std::atomic<unsigned long> value{0};
+  };
+  static void relax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    __asm__ __volatile__("yield");
+#endif
+  }
   template <class Ready>
   static void wait_until(Ready&& ready) noexcept {
     for (int spin = 0; !ready(); ++spin)
@@ -102,9 +117,8 @@ class WorkerPool {
   std::condition_variable wake_;
   std::atomic<unsigned> generation_{0};
   std::atomic<int> done_{0};
-  std::atomic<int> arrived_{0};
-  std::atomic<unsigned> phase_{0};
-  std::atomic<int> sleepers_{0};
+  std::vector<Slot> arrivals_;  // barriers each thread has reached
+  Slot sleepers_;               // threads asleep in a barrier
   std::mutex barrier_mutex_;
   std::condition_variable barrier_wake_;
   const std::function<void(int)>* job_ = nullptr;
