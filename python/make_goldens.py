@@ -9,6 +9,7 @@ import argparse
 import copy
 import os
 import sys
+import zlib
 from fractions import Fraction
 
 import torch
@@ -61,7 +62,7 @@ def scans(gen, count, beams, dtype=torch.float32):
     return x.to(dtype)
 
 
-def write(out, name, model, gen, dtype=torch.float32, count=24, weights_dtype=None, metadata=True):
+def write(out, name, model, gen, dtype=torch.float32, count=24, weights_dtype=None, metadata=True, checksum=True):
     model = model.to(dtype)
     state = model.state_dict()
     if weights_dtype is not None:  # store weights in another dtype; the golden uses the rounded values
@@ -71,8 +72,21 @@ def write(out, name, model, gen, dtype=torch.float32, count=24, weights_dtype=No
     with torch.no_grad():
         y = model(x)
     meta = model.metadata(provenance="python/make_goldens.py", config=name) if metadata else None
-    save_file(state, os.path.join(out, name + ".safetensors"), meta)
+    save_file(state, os.path.join(out, name + ".safetensors"), meta, checksum=checksum)
     save_file({"inputs": x, "outputs": y}, os.path.join(out, name + ".io.safetensors"))
+
+
+CRC_LENGTHS = (0, 1, 3, 7, 8, 9, 15, 16, 17, 255, 256, 1000, 4099)
+
+
+def write_crc_vectors(out):
+    """crc32_vectors.safetensors: 4099 random bytes (tensor "data", U8) and, as metadata crc_<n>, zlib's
+    CRC-32 of the first n bytes, 8 lowercase hex digits: the oracle for io::crc32."""
+    gen = torch.Generator().manual_seed(32)
+    data = torch.randint(0, 256, (max(CRC_LENGTHS),), generator=gen, dtype=torch.uint8)
+    raw = data.numpy().tobytes()
+    meta = {f"crc_{n}": f"{zlib.crc32(raw[:n]):08x}" for n in CRC_LENGTHS}
+    save_file({"data": data}, os.path.join(out, "crc32_vectors.safetensors"), meta)
 
 
 RING_BEAMS = 720  # 360 degrees at 0.5 degrees
@@ -132,8 +146,10 @@ def main():
     model = make_model("paper", skip="add", gamma=Fraction(2)).double()
     calibrate(model, gen, model.beams)
     write(args.out, "paper_add_g2_f64", model, gen, dtype=torch.float64)
-    # Loader variants of one model: no metadata (a bare save_file(state_dict)), F64 and F16 weights.
+    # Loader variants of one model: no metadata (a bare save_file(state_dict)), full metadata without
+    # the crc32 checksum, F64 and F16 weights.
     for name, kw in (("authors_add_g2_nometa", dict(metadata=False)),
+                     ("authors_add_g2_nocrc", dict(checksum=False)),
                      ("authors_add_g2_wf64", dict(weights_dtype=torch.float64)),
                      ("authors_add_g2_wf16", dict(weights_dtype=torch.float16))):
         gen = torch.Generator().manual_seed(200)
@@ -150,6 +166,7 @@ def main():
             model = make_model("authors", skip=skip, gamma=GAMMAS[gname])
             calibrate(model, gen, model.beams)
             write_ring(args.out, f"ring_authors_{skip}_{gname}", model, gen)
+    write_crc_vectors(args.out)
     print(f"goldens written to {args.out}")
 
 

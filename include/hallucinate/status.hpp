@@ -22,6 +22,7 @@ enum class StatusCode {
   metadata_mismatch, // the file's settings contradict the compile-time spec
   bad_metadata,      // a metadata value that cannot be parsed
   bad_argument,      // a caller-side mistake (null buffer, size too small, ...)
+  checksum_mismatch, // the file's crc32 metadata does not match its bytes: the file is damaged
 };
 
 // A status with a one-line message a user can act on. Fixed size: no allocation.

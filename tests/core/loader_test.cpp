@@ -12,6 +12,7 @@
 
 #include <hallucinate/hallucinate.hpp>
 
+#include "../support/checksum.hpp"
 #include "../support/files.hpp"
 
 using namespace hallucinate;
@@ -28,7 +29,7 @@ std::string header_of(const Bytes& b) {
   return std::string(reinterpret_cast<const char*>(b.data() + 8), static_cast<std::size_t>(n));
 }
 
-// The same file with a new JSON header (the data section kept as it is).
+// The same file with a new JSON header (the data section kept as it is), its checksum re-sealed.
 Bytes with_header(const Bytes& b, const std::string& header) {
   const std::size_t old_length = header_of(b).size();
   Bytes out;
@@ -37,7 +38,7 @@ Bytes with_header(const Bytes& b, const std::string& header) {
   for (int i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(n >> (8 * i)));
   for (char c : header) out.push_back(static_cast<unsigned char>(c));
   out.insert(out.end(), b.begin() + static_cast<long>(8 + old_length), b.end());
-  return out;
+  return test::resealed(out);
 }
 
 std::string replace_once(std::string s, const std::string& from, const std::string& to) {
@@ -53,7 +54,7 @@ std::string entry(const std::string& header, const std::string& name) {
   return header.substr(at, header.find('}', at) - at + 1);
 }
 
-// Overwrites element `index` of a float32 tensor in the data section.
+// Overwrites element `index` of a float32 tensor in the data section (checksum re-sealed).
 Bytes with_value(Bytes b, const char* tensor, std::size_t index, float value) {
   io::SafetensorsView file;
   REQUIRE(file.open(b.data(), b.size()).ok());
@@ -64,7 +65,7 @@ Bytes with_value(Bytes b, const char* tensor, std::size_t index, float value) {
   std::uint32_t bits;
   std::memcpy(&bits, &value, 4);
   for (int i = 0; i < 4; ++i) b[at + static_cast<std::size_t>(i)] = static_cast<unsigned char>(bits >> (8 * i));
-  return b;
+  return test::resealed(b);
 }
 
 template <class S = DefaultSpec>
@@ -114,7 +115,8 @@ TEST_CASE("malformed JSON headers") {
   const Bytes b = good_file();
   const std::string h = header_of(b);
   expect(load(with_header(b, "[" + h.substr(1))), StatusCode::bad_header, {"'{'"});
-  expect(load(with_header(b, h.substr(0, h.size() / 2))), StatusCode::bad_header, {"malformed", "byte"});
+  // Cut inside a tensor name (not at half the length: where that falls depends on the metadata).
+  expect(load(with_header(b, h.substr(0, h.find("\"convs.3.weight\"") + 5))), StatusCode::bad_header, {"malformed", "byte"});
   expect(load(with_header(b, replace_once(h, "\"dtype\":", "\"dtype\""))), StatusCode::bad_header, {"':'"});
   expect(load(with_header(b, replace_once(h, "\"shape\":[", "\"shape\":[-"))), StatusCode::bad_header, {"integer"});
   expect(load(with_header(b, h + "}")), StatusCode::bad_header, {"after the closing"});

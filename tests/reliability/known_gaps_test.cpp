@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "../support/checksum.hpp"
 #include "sweep.hpp"
 
 using namespace hallucinate;
@@ -22,14 +23,15 @@ std::string header_of(const Bytes& b) {
   return std::string(reinterpret_cast<const char*>(b.data() + 8), static_cast<std::size_t>(n));
 }
 
-// The file with a new JSON header and its data section unchanged.
+// The file with a new JSON header and its data section unchanged, its checksum re-sealed (so the
+// tests below reach the check they are about).
 Bytes with_header(const Bytes& b, const std::string& header) {
   const std::size_t data_begin = 8 + header_of(b).size();
   Bytes out;
   for (int i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(static_cast<std::uint64_t>(header.size()) >> (8 * i)));
   out.insert(out.end(), header.begin(), header.end());
   out.insert(out.end(), b.begin() + static_cast<long>(data_begin), b.end());
-  return out;
+  return test::resealed(out);
 }
 
 // The header with metadata key `key` set to `value` (added if absent).
@@ -47,10 +49,11 @@ std::string with_metadata(std::string h, const std::string& key, const std::stri
 
 }  // namespace
 
-// Gap 1. The format has no checksum, and max_range and bn_eps are free numbers: flipping one bit of
-// "30.0" gives "31.0", a valid file whose network scales every output by 31/30. Fix: a checksum in
-// the metadata, verified by the loader (see the report in docs/safety.md).
-TEST_CASE("a bit flip in the max_range or bn_eps metadata is detected" * doctest::should_fail()) {
+// Gap 1 (fixed: the crc32 metadata checksum, io/metadata.hpp). The format has no checksum, and
+// max_range and bn_eps are free numbers: flipping one bit of "30.0" gives "31.0", a valid file whose
+// network scales every output by 31/30. The shipped file now carries a CRC-32 of all its bytes, which
+// the loader verifies, so every such flip is a clean error (or, in the key, an identical network).
+TEST_CASE("a bit flip in the max_range or bn_eps metadata is detected") {
   Fixture fx;
   const Tally t = sweep_flips(fx, real_loader, true);
   report("flips in the runtime settings", t);

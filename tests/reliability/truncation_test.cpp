@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 
+#include "../support/checksum.hpp"
 #include "sweep.hpp"
 
 using namespace hallucinate;
@@ -71,9 +72,10 @@ TEST_CASE("the sweeps catch a loader that writes part of the network before fail
 }
 
 TEST_CASE("the sweeps catch a loader that ignores a shape and reads the wrong bytes") {
-  // A loader that trusts the spec's shape and the declared start offset, ignoring the declared end:
-  // modelled by loading a file whose convs.0.weight starts 4 bytes later (same size, so valid), in
-  // place of a flip the real loader rejects. The result differs, and the judge must say so.
+  // A loader that trusts the spec's shape and the declared start offset, ignoring the declared end
+  // (and the checksum): modelled by loading a file whose convs.0.weight starts 4 bytes later (same
+  // size, so valid; checksum re-sealed), in place of a flip the real loader rejects. The result
+  // differs, and the judge must say so.
   Fixture fx;
   io::SafetensorsView view;
   REQUIRE(view.open(fx.bytes.data(), fx.bytes.size()).ok());
@@ -81,9 +83,12 @@ TEST_CASE("the sweeps catch a loader that ignores a shape and reads the wrong by
   REQUIRE(view.find("convs.0.weight", w));
   const Loader trusts_start = [&](const unsigned char* d, std::size_t n, Net& net) {
     const Status s = io::load_safetensors(d, n, net);
-    if (s.ok() || (s.code() != StatusCode::shape_mismatch && s.code() != StatusCode::bad_offsets)) return s;
+    if (s.ok() || (s.code() != StatusCode::shape_mismatch && s.code() != StatusCode::bad_offsets &&
+                   s.code() != StatusCode::checksum_mismatch))
+      return s;
     Bytes shifted = fx.bytes;  // the bytes the lax loader would have used for the first layer
     std::memmove(shifted.data() + (w.data - fx.bytes.data()), w.data + 4, static_cast<std::size_t>(w.end - w.begin - 4));
+    shifted = test::resealed(shifted);
     return io::load_safetensors(shifted.data(), shifted.size(), net);
   };
   const Tally t = sweep_flips(fx, trusts_start, false, 37);

@@ -77,6 +77,11 @@ std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& fla
     error = "weights '" + path + "': " + s.message();
     return nullptr;
   }
+  // Before the metadata chooses a model: a damaged file must not pick one by its damaged settings.
+  if (const Status s = io::verify_checksum(file); !s) {
+    error = "weights '" + path + "': " + s.message();
+    return nullptr;
+  }
   char value[64];
   std::size_t length = 0;
   auto meta = [&](const char* key) -> std::optional<std::string> {

@@ -264,6 +264,7 @@ def ship(a):
     meta["dataset"] = "hallucinate-sim default recipe (tools/sim/recipes/default.recipe), train split"
     os.makedirs(a.weights, exist_ok=True)
     out = os.path.join(a.weights, "default.safetensors")
+    # save_file replaces the run's crc32 (from hallucinate-train) with the checksum of the new file.
     save_file(tensors, out + ".tmp", meta)
     os.replace(out + ".tmp", out)
     lg = best["log"]

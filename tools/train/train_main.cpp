@@ -61,7 +61,8 @@ std::unique_ptr<FileBytes> open_safetensors(const std::string& path) {
   std::size_t n;
   while ((n = std::fread(buf, 1, sizeof buf, fp)) > 0) f->bytes.insert(f->bytes.end(), buf, buf + n);
   std::fclose(fp);
-  const Status s = f->view.open(f->bytes.data(), f->bytes.size());
+  Status s = f->view.open(f->bytes.data(), f->bytes.size());
+  if (s) s = io::verify_checksum(f->view);  // a damaged --init or checkpoint file is refused
   if (!s) throw Failure(path + ": " + s.message());
   return f;
 }

@@ -1,17 +1,20 @@
 // The model settings a weights file's __metadata__ may carry, parsed and checked against a Spec.
 // Keys (all optional, values are strings): beams, channels ("16,32,64,128"), kernel, stride,
 // encoder_padding, decoder_padding, output_padding (lists, one per layer), skip ("add" | "none"),
-// gamma ("2", "1/2", "0.5"), max_range (metres), bn_eps. Other keys (provenance, ...) are free-form.
+// gamma ("2", "1/2", "0.5"), max_range (metres), bn_eps, crc32 (the integrity checksum, below).
+// Other keys (provenance, ...) are free-form.
 #pragma once
 
 #include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <string_view>
 
 #include "../spec.hpp"
 #include "../status.hpp"
+#include "crc32.hpp"
 #include "safetensors.hpp"
 
 namespace hallucinate::io {
@@ -50,6 +53,86 @@ inline bool parse_ratio(std::string_view text, double& v) noexcept {
 }
 }  // namespace detail
 
+// The integrity checksum: an optional metadata entry "crc32" whose value is 8 lowercase hex digits,
+// the CRC-32 (zlib.crc32) of the WHOLE file - length, header, data - with those 8 characters read as
+// '0'. A writer serialises "crc32":"00000000", then patches the CRC in place (seal_checksum; the
+// length does not change). The loader verifies it when present; a file without it (a bare PyTorch
+// save_file) loads unchecked.
+inline constexpr const char* checksum_key = "crc32";
+
+namespace detail {
+// The raw value of the first crc32 entry in `raw`; returns how many entries there are.
+inline std::size_t checksum_entry(const SafetensorsView& file, std::string_view& raw) noexcept {
+  std::size_t n = 0;
+  file.for_each_metadata([&](std::string_view k, std::string_view v) {
+    if (json::string_equals(k, checksum_key) && n++ == 0) raw = v;
+  });
+  return n;
+}
+inline bool parse_hex8(std::string_view raw, std::uint32_t& v) noexcept {
+  if (raw.size() != 8) return false;
+  v = 0;
+  for (const char c : raw) {
+    const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+    if (d < 0) return false;
+    v = v << 4 | static_cast<std::uint32_t>(d);
+  }
+  return true;
+}
+// The CRC-32 of the file with the 8 bytes at `at` (at + 8 <= size) read as '0'.
+inline std::uint32_t file_crc32(const unsigned char* bytes, std::size_t size, std::size_t at) noexcept {
+  constexpr char zeros[8] = {'0', '0', '0', '0', '0', '0', '0', '0'};
+  return crc32(bytes + at + 8, size - at - 8, crc32(zeros, 8, crc32(bytes, at)));
+}
+}  // namespace detail
+
+// Checks the crc32 entry of an open view, if it has one: exactly one entry, 8 lowercase hex digits,
+// equal to the CRC of the file's bytes. No allocation.
+inline Status verify_checksum(const SafetensorsView& file) noexcept {
+  if (!file.valid()) return Status::error(StatusCode::bad_argument, "verify_checksum: the view is not open");
+  std::string_view raw;
+  const std::size_t n = detail::checksum_entry(file, raw);
+  if (n == 0) return Status::success();
+  if (n > 1) return Status::error(StatusCode::bad_header, "metadata key '%s' appears %zu times", checksum_key, n);
+  std::uint32_t stated = 0;
+  if (!detail::parse_hex8(raw, stated))
+    return Status::error(StatusCode::bad_metadata, "metadata '%s' = '%s' is not 8 lowercase hex digits", checksum_key,
+                         ShortName(raw).text);
+  const std::size_t at = static_cast<std::size_t>(raw.data() - reinterpret_cast<const char*>(file.bytes()));
+  const std::uint32_t actual = detail::file_crc32(file.bytes(), file.size(), at);
+  if (actual != stated)
+    return Status::error(StatusCode::checksum_mismatch,
+                         "weights file checksum mismatch: %s says %08lx, the file gives %08lx (the file is damaged)",
+                         checksum_key, static_cast<unsigned long>(stated), static_cast<unsigned long>(actual));
+  return Status::success();
+}
+
+// For writers that know where the 8 value characters of their crc32 entry are (bytes[at, at + 8),
+// at + 8 <= size): writes the file's CRC-32 there as 8 lowercase hex digits.
+inline void seal_checksum_at(unsigned char* bytes, std::size_t size, std::size_t at) noexcept {
+  const std::uint32_t crc = detail::file_crc32(bytes, size, at);
+  constexpr char hex[] = "0123456789abcdef";
+  for (int i = 0; i < 8; ++i)
+    bytes[at + static_cast<std::size_t>(i)] = static_cast<unsigned char>(hex[(crc >> (28 - 4 * i)) & 0xFu]);
+}
+
+// For writers: sets the value of the file's crc32 entry (which must be there, once, 8 characters
+// long, e.g. "00000000") to the file's CRC-32, in place. Afterwards verify_checksum accepts it.
+inline Status seal_checksum(unsigned char* bytes, std::size_t size) noexcept {
+  SafetensorsView file;
+  Status s = file.open(bytes, size);
+  if (!s) return s;
+  std::string_view raw;
+  const std::size_t n = detail::checksum_entry(file, raw);
+  if (n != 1)
+    return Status::error(n == 0 ? StatusCode::bad_argument : StatusCode::bad_header,
+                         "cannot seal: the file has %zu '%s' metadata entries; expected 1", n, checksum_key);
+  if (raw.size() != 8)
+    return Status::error(StatusCode::bad_metadata, "cannot seal: metadata '%s' must hold 8 characters", checksum_key);
+  seal_checksum_at(bytes, size, static_cast<std::size_t>(raw.data() - reinterpret_cast<const char*>(bytes)));
+  return Status::success();
+}
+
 // Settings that are not part of the type: read from the file, with PyTorch's and the paper's defaults.
 struct RuntimeSettings {
   double max_range = 30.0;
@@ -58,6 +141,8 @@ struct RuntimeSettings {
 
 template <class S>
 Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) noexcept {
+  // The checksum first: a damaged file is reported as damaged, not by whichever field the damage hit.
+  if (Status c = verify_checksum(file); !c) return c;
   char value[256];
   std::size_t length = 0;
   // A known key must appear at most once (readers differ on which duplicate wins) and fit the buffer

@@ -93,6 +93,9 @@ class SafetensorsView {
   bool valid() const noexcept { return valid_; }
   std::size_t tensor_count() const noexcept { return tensor_count_; }
   std::string_view header() const noexcept { return header_; }
+  // The whole file as given to open(): the 8-byte length, the header and the data section.
+  const unsigned char* bytes() const noexcept { return bytes_; }
+  std::size_t size() const noexcept { return size_; }
 
   // Calls f(const TensorInfo&) for each tensor in header order; f returns false to stop.
   template <class F>

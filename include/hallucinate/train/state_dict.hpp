@@ -1,8 +1,9 @@
 // The trainable network as a PyTorch state_dict in safetensors: the authors' key names
 // (convs.{l}.weight/bias, bns.{l}.weight/bias/running_mean/running_var/num_batches_tracked) and the
 // metadata the inference loader checks. The same bytes load into Network<S> (folded) and into the
-// PyTorch reference AutoEncoder. Files are written to a temporary name and renamed, so a failed
-// write never leaves a partial weights file behind.
+// PyTorch reference AutoEncoder. Every file carries the crc32 integrity checksum the loader verifies
+// (io/metadata.hpp). Files are written to a temporary name and renamed, so a failed write never leaves
+// a partial weights file behind.
 #pragma once
 
 #include <cerrno>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../io/metadata.hpp"
 #include "../io/safetensors.hpp"
 #include "../status.hpp"
 #include "parameters.hpp"
@@ -116,10 +118,17 @@ std::vector<TensorBytes> state_dict_tensors(const Parameters<S>& p) {
   return out;
 }
 
-// Safetensors bytes: u64 header length, JSON header padded with spaces to 8 bytes, data.
-inline std::vector<unsigned char> safetensors_bytes(const std::vector<TensorBytes>& tensors, const Metadata& meta) {
+// Safetensors bytes: u64 header length, JSON header padded with spaces to 8 bytes, data. With
+// `checksum` (the default) the metadata gets a "crc32" entry (any given one is replaced), written as
+// "00000000" and then sealed with the CRC-32 of the whole file.
+inline std::vector<unsigned char> safetensors_bytes(const std::vector<TensorBytes>& tensors, const Metadata& given,
+                                                    bool checksum = true) {
+  Metadata meta = given;
+  if (checksum) meta[io::checksum_key] = "00000000";
+  else meta.erase(io::checksum_key);
   std::string header = "{";
   bool first = true;
+  std::size_t crc_at = 0;  // where the crc32 value's 8 characters start in the header
   if (!meta.empty()) {
     header += "\"__metadata__\":{";
     for (const auto& [k, v] : meta) {
@@ -127,6 +136,7 @@ inline std::vector<unsigned char> safetensors_bytes(const std::vector<TensorByte
       first = false;
       detail::json_string(header, k);
       header += ':';
+      if (k == io::checksum_key) crc_at = header.size() + 1;  // after the opening quote
       detail::json_string(header, v);
     }
     header += '}';
@@ -154,6 +164,7 @@ inline std::vector<unsigned char> safetensors_bytes(const std::vector<TensorByte
     if (!t.bytes.empty()) std::memcpy(out.data() + at, t.bytes.data(), t.bytes.size());
     at += t.bytes.size();
   }
+  if (checksum) io::seal_checksum_at(out.data(), out.size(), 8 + crc_at);
   return out;
 }
 
