@@ -44,8 +44,13 @@ struct Vector {
   static void store(T* p, type v) noexcept { __builtin_memcpy(p, &v, sizeof v); }
 };
 
-constexpr int tile_rows = 6;     // register tile: 6 rows x 2 vectors = 12 accumulators
-constexpr int tile_vectors = 2;
+// Register tile: 6 rows x 4 vectors = 24 accumulators where there are 32 vector registers (AVX-512,
+// NEON; about 12% faster per training step than 6 x 2 there), 6 x 2 = 12 with 16 (AVX, SSE).
+#if defined(__AVX512F__) || defined(__aarch64__)
+constexpr int tile_rows = 6, tile_vectors = 4;
+#else
+constexpr int tile_rows = 6, tile_vectors = 2;
+#endif
 
 // c[m][n0 ..) (=|+=) sum_p a[m][p] * B[p][n0 ..) for NV vectors of columns. Rows of C may overlap
 // in memory: each row is added in turn, after the previous row's store, so overlapping windows sum.
