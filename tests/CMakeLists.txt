@@ -46,6 +46,11 @@ hallucinate_test(spec_test core/spec_test.cpp)
 hallucinate_test(ring_test core/ring_test.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(ring_test PRIVATE Threads::Threads)
+if(HALLUCINATE_HAS_MARCH_NATIVE)
+  hallucinate_test(ring_test_native core/ring_test.cpp)
+  target_compile_options(ring_test_native PRIVATE -march=native)
+  target_link_libraries(ring_test_native PRIVATE Threads::Threads)
+endif()
 hallucinate_test(gamma_no_pow_test core/gamma_no_pow_test.cpp)
 
 # No heap allocation in infer: a counting operator new, and Eigen's own guard.

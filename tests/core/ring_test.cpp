@@ -83,12 +83,19 @@ TEST_CASE("a ring of 720 beams equals PyTorch on the unrolled ring within 1e-5, 
   }
 }
 
-// Known gap: with gamma 1/2 the head's slope 1 / (2 sqrt(c)) multiplies float32 rounding near 0.
-// On these 8640 outputs per configuration the float path is up to 1.3e-5 from the float64 values
-// (at an output of 0.0076; PyTorch's own float32 run: 2.1e-6 and 7.1e-6), over the 1e-5 bound. The
-// ring computes exactly what the window network does inside a window (bits, test below), so this is
-// the float kernels' accuracy, seen here because the ring goldens have 3x more outputs.
-TEST_CASE("a ring of 720 beams, gamma 1/2, within 1e-5 of the float64 values" * doctest::may_fail()) {
+// With gamma 1/2 the head's slope 1 / (2 sqrt(c)) multiplies float32 rounding near 0. Built with
+// FMA (ring_test_native: -march=native) the float path is within 3e-6 and 6.6e-6 of the float64
+// values here, as close as PyTorch's own float32 run (2.1e-6 and 7.1e-6). Without FMA (the portable
+// SSE2 build) every multiply-add rounds twice and one output of 0.0076 misses by 1.3e-5: a known
+// gap of FMA-less targets, so only there this case may fail. The ring computes exactly what the
+// window network does inside a window (bits, test below): this is the float kernels' accuracy.
+#if defined(__FMA__) || defined(__aarch64__)
+constexpr bool fused_multiply_add = true;
+#else
+constexpr bool fused_multiply_add = false;
+#endif
+TEST_CASE("a ring of 720 beams, gamma 1/2, within 1e-5 of the float64 values" * doctest::may_fail(!fused_multiply_add)) {
+  MESSAGE(std::string(fused_multiply_add ? "built with FMA: must pass" : "built without FMA: a known gap, may fail"));
   CHECK(compare_with_pytorch<Skip::none, half>("ring_authors_none_g1_2").exact <= 1e-5);
   CHECK(compare_with_pytorch<Skip::add, half>("ring_authors_add_g1_2").exact <= 1e-5);
 }
