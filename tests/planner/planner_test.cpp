@@ -53,7 +53,7 @@ TEST_CASE("a perfect hallucination (the ground truth): the planner stops clear o
   CHECK(truth.path.points.size() > 10);  // it still drives toward the goal
 }
 
-// Known gap of the shipped model (12 epochs, docs/table1.md): it does not yet see this table, so both
+// Known gap of the shipped model (docs/tables.md): it does not yet see this table well enough, so both
 // paths cross it. Marked should_fail: it turns red as soon as a model that sees the table ships,
 // and the marker is then removed.
 TEST_CASE("the shipped model: the hallucinated path does not cross the table" * doctest::should_fail()) {

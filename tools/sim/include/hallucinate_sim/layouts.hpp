@@ -69,7 +69,7 @@ inline void build_wall(Scene& s, Layout& lay, Rng& r, const MixSpec& m, Vec2 a, 
     const double w = o.s1 - o.s0;
     const std::string& leaf = choose(r, m.door_leaf);
     const Vec2 mid = a + (0.5 * (o.s0 + o.s1)) * u;
-    lay.keep_clear.push_back({mid, yaw, 0.5 * w + 0.1, 1.0});  // doorway, both sides
+    lay.keep_clear.push_back({mid, yaw, 0.5 * w + 0.1, m.doorway_clearance});  // doorway, both sides
     if (leaf == "none") continue;
     const DoorLeaf type = leaf == "solid" ? DoorLeaf::solid : leaf == "glass_panel" ? DoorLeaf::glass_panel : DoorLeaf::full_glass;
     const bool hinge_at_start = r.chance(0.5);

@@ -119,7 +119,7 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
         };
         box = place.against_wall(0.5 * t.width, 0.5 * t.width, turned, 0.3);
       } else {
-        box = place.free_standing(0.8, make);
+        box = place.free_standing(m.free_table_wall_clearance, make);
       }
       if (box < 0) continue;
       if (!pedestal) tables.push_back({box, placed, t});
@@ -129,6 +129,32 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
   for (int k = draw(r, m.tables_parallel); k > 0; --k) table("parallel");
   for (int k = draw(r, m.tables_perpendicular); k > 0; --k) table("perpendicular");
   for (int k = draw(r, m.tables_free); k > 0; --k) table("free");
+  // Tables across a passage: the long axis spans an interior's narrow side (a corridor) with its
+  // ends 0.02-0.3 m from the walls, at a random place along it; interiors a table cannot span
+  // (rooms, halls) get none. No chairs are pushed under them. Drawn only when the mix asks
+  // (tables_across, default 0; then no random number is drawn, so older recipes give the same bytes).
+  for (int k = m.tables_across.hi > 0 ? draw(r, m.tables_across) : 0; k > 0; --k) {
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      const Region& g = lay.interiors[static_cast<std::size_t>(r.integer(0, static_cast<int>(lay.interiors.size()) - 1))];
+      const bool along_x = g.x1 - g.x0 >= g.y1 - g.y0;  // the passage runs along its long side
+      const double span = along_x ? g.y1 - g.y0 : g.x1 - g.x0;
+      const double g0 = r.uniform(0.02, 0.3), g1 = r.uniform(0.02, 0.3);
+      TableSize t = random_table(r, false);
+      t.length = span - g0 - g1;
+      if (t.length < 0.8 || t.length > 2.4) continue;
+      t.width = std::min(t.width, t.length);
+      const double across = (along_x ? g.y0 : g.x0) + g0 + 0.5 * t.length;
+      const double lo = (along_x ? g.x0 : g.y0) + 0.5 * t.width + 0.05, hi = (along_x ? g.x1 : g.y1) - 0.5 * t.width - 0.05;
+      if (hi <= lo) continue;
+      const double along = r.uniform(lo, hi), jitter = r.uniform(-0.03, 0.03);
+      const Pose2D p = along_x ? Pose2D{along, across, pi / 2 + jitter} : Pose2D{across, along, jitter};
+      if (place.at(p, [&](Pose2D q, bool build) {
+            if (build) add_table(s, q, t, "four_legs_across");
+            return table_obb(q, t);
+          }))
+        break;
+    }
+  }
 
   for (int k = draw(r, m.desks); k > 0; --k) {
     const DeskSize d = random_desk(r);

@@ -37,6 +37,7 @@ struct MixSpec {
   IntRange tables_parallel{0, 2};
   IntRange tables_perpendicular{0, 2};
   IntRange tables_free{0, 1};
+  IntRange tables_across{0, 0};  // tables spanning a passage (corridor) from wall to wall
   double pedestal_table_probability = 0.25;
   IntRange desks{0, 2};
   IntRange chairs_free{0, 2};
@@ -46,6 +47,8 @@ struct MixSpec {
   IntRange sofas{0, 1};
   IntRange people{0, 2};
   double look_at_object_probability = 0.5;  // robot faces a piece of furniture (else any heading)
+  double doorway_clearance = 1.0;           // furniture keeps this far from a doorway, both sides [m]
+  double free_table_wall_clearance = 0.8;   // a free-standing table's centre keeps this far from walls [m]
 };
 
 struct SplitSpec {
@@ -91,6 +94,7 @@ inline void read_mix(SectionReader& r, MixSpec& m) {
   r.count("tables_parallel", m.tables_parallel, 0, 10);
   r.count("tables_perpendicular", m.tables_perpendicular, 0, 10);
   r.count("tables_free", m.tables_free, 0, 10);
+  r.count("tables_across", m.tables_across, 0, 10);
   r.real("pedestal_table_probability", m.pedestal_table_probability, 0, 1);
   r.count("desks", m.desks, 0, 10);
   r.count("chairs_free", m.chairs_free, 0, 20);
@@ -100,6 +104,8 @@ inline void read_mix(SectionReader& r, MixSpec& m) {
   r.count("sofas", m.sofas, 0, 10);
   r.count("people", m.people, 0, 20);
   r.real("look_at_object_probability", m.look_at_object_probability, 0, 1);
+  r.real("doorway_clearance", m.doorway_clearance, 0, 3);
+  r.real("free_table_wall_clearance", m.free_table_wall_clearance, 0, 3);
 }
 
 }  // namespace detail
