@@ -3,7 +3,8 @@
 // into the three lasers' scans. Three ways, in the same run as the single scan:
 //   BM_Ring360/cores:1  the ring network (ring.hpp), one pass round the circle, this thread only;
 //   BM_Ring360/cores:2  the same split over two cores (SecondCore); its time is wall time;
-//   BM_Ring360Windows   126-beam windows with half-window overlap and blending (the window spec).
+//   BM_Ring360Windows   126-beam windows with half-window overlap and blending (the window spec);
+//   BM_RingNetwork      the ring network alone, on one core and on two.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -106,6 +107,35 @@ BENCHMARK(BM_Ring360)->ArgName("cores")->Arg(2)->UseRealTime()->Unit(benchmark::
 
 void BM_Ring360Windows(benchmark::State& state) { run<DefaultSpec>(state, false); }
 BENCHMARK(BM_Ring360Windows)->Unit(benchmark::kMicrosecond);
+
+// The ring network alone (no front end), on one core and on two: what the front end costs is the
+// difference to BM_Ring360 in the same run.
+void BM_RingNetwork(benchmark::State& state) {
+  using Net = Network<DefaultRingSpec>;
+  const Net& net = network<DefaultRingSpec>();
+  auto ws = std::make_unique<Net::Workspace>();
+  std::vector<float> in(720), out(720);
+  for (std::size_t j = 0; j < in.size(); ++j) in[j] = 0.1f + 0.05f * float(std::fabs(std::sin(0.05 * double(j))));
+  std::unique_ptr<SecondCore> second = state.range(0) == 2 ? std::make_unique<SecondCore>() : nullptr;
+  const double start = cpu_seconds();
+  for (auto _ : state) {
+    if (second) {
+      second->infer(net, in.data(), out.data(), *ws);
+    } else {
+      net.infer(in.data(), out.data(), *ws);
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  if (!second) {
+    const double gflops = double(state.iterations()) * 2.0 * double(DefaultRingSpec::multiply_adds()) /
+                          (cpu_seconds() - start) * 1e-9;
+    state.counters["GFLOPs"] = gflops;
+    state.counters["efficiency"] = gflops / measured_peak_gflops();
+  }
+}
+BENCHMARK(BM_RingNetwork)->ArgName("cores")->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RingNetwork)->ArgName("cores")->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace hallucinate::bench

@@ -36,6 +36,12 @@ def main(path):
               f"time: **{ring1['cpu_time'] / single['cpu_time']:.2f}x**")
     if single and ring2:
         print(f"- the same on two cores / single scan, wall time: **{ring2['real_time'] / single['real_time']:.2f}x**")
+    net1, net2 = rows.get("BM_RingNetwork/cores:1"), rows.get("BM_RingNetwork/cores:2/real_time")
+    if ring1 and net1:
+        print(f"- the front end's share of the one-core 360 deg scan (BM_Ring360/cores:1 - BM_RingNetwork/cores:1): "
+              f"{ring1['cpu_time'] - net1['cpu_time']:.1f} us")
+    if single and net2:
+        print(f"- the ring network alone on two cores / single scan, wall time: {net2['real_time'] / single['real_time']:.2f}x")
     if single and windows:
         print(f"- the same with 126-beam windows (blended) on one core / single scan, CPU time: "
               f"{windows['cpu_time'] / single['cpu_time']:.2f}x")
