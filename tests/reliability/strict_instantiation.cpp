@@ -1,6 +1,7 @@
 // Compiled only by scripts/stages/10-werror.sh (not a test): instantiates the core's templates on
 // several specs and scalar types, so that strict warnings see the code a user's build would.
 #include <hallucinate/hallucinate.hpp>
+#include <hallucinate/parallel.hpp>
 
 #include <memory>
 #include <ratio>
@@ -26,8 +27,25 @@ void use_network() {
   (void)io::load_safetensors_file("/nonexistent", *net);
 }
 
+// The ring, one inference over two cores, and weights copied between window and ring.
+template <class S>
+void use_ring() {
+  using Net = Network<S>;
+  auto net = std::make_unique<Net>();
+  auto window = std::make_unique<Network<typename S::base>>();
+  copy_weights(*window, *net);
+  auto ws = std::make_unique<typename Net::Workspace>();
+  typename Net::Scan a{}, b{};
+  net->infer(a, b, *ws);
+  SecondCore cores;
+  cores.infer(*net, a.data(), b.data(), *ws);
+  cores.hallucinate(*net, a.data(), b.data(), *ws);
+}
+
 int main() {
   use_network<DefaultSpec>();
+  use_ring<DefaultRingSpec>();
+  use_ring<Ring<AuthorsSpec<Skip::none, std::ratio<1, 2>, double>, 720>>();
   use_network<PaperSpec<>>();
   use_network<AuthorsSpec<Skip::none, std::ratio<1>>>();
   use_network<AuthorsSpec<Skip::add, std::ratio<1, 2>, double>>();
