@@ -32,6 +32,11 @@ hallucinate_test(parity_test core/parity_test.cpp)
 # benchmarks' flags), and the reuse kernel forced on for every layer it can take.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native HALLUCINATE_HAS_MARCH_NATIVE)
+# The -march=native copies of the parity tests; the sanitizer stage turns them off to fit its time.
+option(HALLUCINATE_TEST_NATIVE_VARIANTS "Also build the parity tests with -march=native" ON)
+if(NOT HALLUCINATE_TEST_NATIVE_VARIANTS)
+  set(HALLUCINATE_HAS_MARCH_NATIVE OFF)
+endif()
 if(HALLUCINATE_HAS_MARCH_NATIVE)
   hallucinate_test(parity_test_native core/parity_test.cpp)
   target_compile_options(parity_test_native PRIVATE -march=native)

@@ -24,10 +24,14 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-po
 flags="$flags --coverage -fprofile-update=single"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$flags" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined --coverage" -DHALLUCINATE_BUILD_BENCHMARKS=OFF \
-      -DHALLUCINATE_BUILD_TOOLS="${HALLUCINATE_ASAN_TOOLS:-OFF}" -DHALLUCINATE_BUILD_EXAMPLES="${HALLUCINATE_ASAN_TOOLS:-OFF}"
+      -DHALLUCINATE_BUILD_TOOLS="${HALLUCINATE_ASAN_TOOLS:-OFF}" -DHALLUCINATE_BUILD_EXAMPLES="${HALLUCINATE_ASAN_TOOLS:-OFF}" \
+      -DHALLUCINATE_TEST_NATIVE_VARIANTS=OFF
 cmake --build "$build" -j"$jobs"
+# The -march=native copies of the parity tests (parity_test_native, ring_test_native,
+# train_parity_test_native) are left out: the same code as their portable builds, which run here,
+# and three heavy instrumented compiles (the whole stage took 763 s with them on a quiet machine).
 # No detect_stack_use_after_return: its fake stack frames are not aligned for the 64-byte AVX-512
-# spills of parity_test_native (-march=native), which then crashes under ASan only (measured: passes
+# spills of parity_test_native (-march=native), which then crashed under ASan only (measured: passes
 # with the option off, SIGSEGV with it on).
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -224,8 +224,8 @@ class Hallucinator {
     // A window spans at most 180 degrees, a ring network exactly 360.
     constexpr int span = ring_network ? 2 : 1;
     if (!(o.model_increment > 0.0) || !std::isfinite(o.model_increment) || o.model_increment > span * pi / Net::beams)
-      return Status::error(StatusCode::bad_argument, "model_increment %g rad: must be in (0, %d pi/%d]",
-                           o.model_increment, span, Net::beams);
+      return Status::error(StatusCode::bad_argument, "model_increment %g rad: must be in (0, %spi/%d]",
+                           o.model_increment, span == 2 ? "2 " : "", Net::beams);
     if (o.ring) {
       const double beams = 2.0 * pi / o.model_increment;
       if (std::fabs(beams - std::round(beams)) > 1e-6 * beams)
