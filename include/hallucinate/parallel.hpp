@@ -54,8 +54,11 @@ class SecondCore {
                    typename Net::Workspace& ws) noexcept {
     run<Net, true>(net, in, out, ws);
   }
-  // Starts the helper spinning again (e.g. shortly before the next scan is due).
-  void wake() noexcept { notify(); }
+  // Starts the helper spinning again for `idle_spin` (e.g. shortly before the next scan is due).
+  void wake() noexcept {
+    wakes_.value.fetch_add(1, std::memory_order_seq_cst);
+    if (sleeping_.load(std::memory_order_seq_cst)) notify();
+  }
   // The helper thread, e.g. to give it the control loop's real-time priority (pthread_setschedparam).
   std::thread::native_handle_type helper_thread() { return helper_.native_handle(); }
 
@@ -130,17 +133,22 @@ class SecondCore {
   }
 
   void serve() noexcept {
-    unsigned long seen = 0;
+    unsigned long seen = 0, seen_wakes = 0;
     for (;;) {
-      const auto spin_until = std::chrono::steady_clock::now() + idle_spin_;
+      auto spin_until = std::chrono::steady_clock::now() + idle_spin_;
       int spins = 0;
       while (posted_.value.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_acquire)) {
         detail::cpu_relax();
         if (++spins % 256 == 0 && std::chrono::steady_clock::now() > spin_until) {
           std::unique_lock<std::mutex> lock(mutex_);
           sleeping_.store(true, std::memory_order_seq_cst);
-          wake_.wait(lock, [&] { return posted_.value.load(std::memory_order_seq_cst) != seen || stop_.load(); });
+          wake_.wait(lock, [&] {
+            return posted_.value.load(std::memory_order_seq_cst) != seen || stop_.load() ||
+                   wakes_.value.load(std::memory_order_seq_cst) != seen_wakes;
+          });
           sleeping_.store(false, std::memory_order_seq_cst);
+          seen_wakes = wakes_.value.load(std::memory_order_seq_cst);
+          spin_until = std::chrono::steady_clock::now() + idle_spin_;  // woken: spin again
         }
       }
       if (stop_.load(std::memory_order_acquire)) return;
@@ -155,6 +163,7 @@ class SecondCore {
   Job job_{};
   Counter posted_, finished_;        // jobs handed to the helper, jobs it has finished
   Counter caller_met_, helper_met_;  // meetings each side has reached, over all jobs
+  Counter wakes_;                    // wake() calls
   std::atomic<bool> sleeping_{false}, stop_{false};
   std::mutex mutex_;
   std::condition_variable wake_;

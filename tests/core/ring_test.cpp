@@ -173,9 +173,12 @@ TEST_CASE("one inference split over two threads gives infer's bits, for the ring
   auto window_ws = std::make_unique<Network<AuthorsSpec<Skip::add, two>>::Workspace>();
   check(*ring, *ring_ws, 3);
   check(*window, *window_ws, 4);
-  // After the helper has gone to sleep, the next call wakes it.
+  // After the helper has gone to sleep, the next call wakes it; so does wake(), ahead of a call.
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
   check(*ring, *ring_ws, 5);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  cores.wake();
+  check(*window, *window_ws, 6);
 }
 
 TEST_CASE("a ring loads files made for its window shape and rejects others with a clear message") {
