@@ -14,17 +14,9 @@
 #include <mutex>
 #include <thread>
 
-namespace hallucinate {
+#include "spin.hpp"
 
-namespace detail {
-inline void cpu_relax() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#elif defined(__aarch64__)
-  __asm__ __volatile__("yield");
-#endif
-}
-}  // namespace detail
+namespace hallucinate {
 
 class SecondCore {
  public:
@@ -63,16 +55,14 @@ class SecondCore {
   std::thread::native_handle_type helper_thread() { return helper_.native_handle(); }
 
  private:
-  // A counter on a cache line of its own, written by one thread only: at a meeting each side bumps
-  // its own and waits for the other's, so the line it waits on moves once per meeting (a shared
-  // counter both sides increment would bounce three times).
-  struct alignas(64) Counter {
-    std::atomic<unsigned long> value{0};
-  };
+  // Each counter is written by one thread only: at a meeting each side bumps its own and waits for
+  // the other's, so the line it waits on moves once per meeting (a shared counter both sides
+  // increment would bounce three times).
+  using Counter = CacheLineCounter;
   static void wait_until(const std::atomic<unsigned long>& v, unsigned long at_least) noexcept {
     for (int spins = 0; v.load(std::memory_order_acquire) < at_least; ++spins) {
       if (spins < 1024) {
-        detail::cpu_relax();
+        cpu_relax();
       } else {
         std::this_thread::yield();  // the partner was descheduled: let it run
       }
@@ -138,7 +128,7 @@ class SecondCore {
       auto spin_until = std::chrono::steady_clock::now() + idle_spin_;
       int spins = 0;
       while (posted_.value.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_acquire)) {
-        detail::cpu_relax();
+        cpu_relax();
         if (++spins % 256 == 0 && std::chrono::steady_clock::now() > spin_until) {
           std::unique_lock<std::mutex> lock(mutex_);
           sleeping_.store(true, std::memory_order_seq_cst);

@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "../spin.hpp"
+
 namespace hallucinate::train {
 
 class WorkerPool {
@@ -69,7 +71,7 @@ class WorkerPool {
     };
     for (int spin = 0; spin < 20000; ++spin) {
       if (all_arrived()) return;
-      relax();
+      cpu_relax();
     }
     std::unique_lock<std::mutex> lock(barrier_mutex_);
     sleepers_.value.fetch_add(1, std::memory_order_seq_cst);
@@ -78,16 +80,7 @@ class WorkerPool {
   }
 
  private:
-  struct alignas(64) Slot {
-    std::atomic<unsigned long> value{0};
-  };
-  static void relax() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#elif defined(__aarch64__)
-    __asm__ __volatile__("yield");
-#endif
-  }
+  using Slot = CacheLineCounter;
   template <class Ready>
   static void wait_until(Ready&& ready) noexcept {
     for (int spin = 0; !ready(); ++spin)
