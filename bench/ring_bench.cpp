@@ -4,7 +4,8 @@
 //   BM_Ring360/cores:1  the ring network (ring.hpp), one pass round the circle, this thread only;
 //   BM_Ring360/cores:2  the same split over two cores (SecondCore); its time is wall time;
 //   BM_Ring360Windows   126-beam windows with half-window overlap and blending (the window spec);
-//   BM_RingNetwork      the ring network alone, on one core and on two.
+//   BM_RingNetwork      the ring network alone, on one core and on two;
+//   BM_WindowNetwork    one 126-beam window on two cores (BM_SingleScan is the same on one).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -114,13 +115,14 @@ void BM_RingNetwork(benchmark::State& state) {
   using Net = Network<DefaultRingSpec>;
   const Net& net = network<DefaultRingSpec>();
   auto ws = std::make_unique<Net::Workspace>();
+  auto split = std::make_unique<SplitWorkspace<DefaultRingSpec, 2>>();
   std::vector<float> in(720), out(720);
   for (std::size_t j = 0; j < in.size(); ++j) in[j] = 0.1f + 0.05f * float(std::fabs(std::sin(0.05 * double(j))));
   std::unique_ptr<SecondCore> second = state.range(0) == 2 ? std::make_unique<SecondCore>() : nullptr;
   const double start = cpu_seconds();
   for (auto _ : state) {
     if (second) {
-      second->infer(net, in.data(), out.data(), *ws);
+      second->infer(net, in.data(), out.data(), *split);
     } else {
       net.infer(in.data(), out.data(), *ws);
     }
@@ -136,6 +138,20 @@ void BM_RingNetwork(benchmark::State& state) {
 }
 BENCHMARK(BM_RingNetwork)->ArgName("cores")->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RingNetwork)->ArgName("cores")->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+void BM_WindowNetwork(benchmark::State& state) {
+  const Network<DefaultSpec>& net = network<DefaultSpec>();
+  auto split = std::make_unique<SplitWorkspace<DefaultSpec, 2>>();
+  std::vector<float> in(DefaultSpec::beams), out(DefaultSpec::beams);
+  for (std::size_t j = 0; j < in.size(); ++j) in[j] = 0.1f + 0.05f * float(std::fabs(std::sin(0.05 * double(j))));
+  SecondCore second;
+  for (auto _ : state) {
+    second.infer(net, in.data(), out.data(), *split);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_WindowNetwork)->ArgName("cores")->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace hallucinate::bench

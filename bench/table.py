@@ -40,11 +40,16 @@ def main(path):
     if ring1 and net1:
         print(f"- the front end's share of the one-core 360 deg scan (BM_Ring360/cores:1 - BM_RingNetwork/cores:1): "
               f"{ring1['cpu_time'] - net1['cpu_time']:.1f} us")
+    if single and windows:
+        print(f"- the 360 deg scan through 126-beam windows (blended) on one core / single scan, CPU time: "
+              f"{windows['cpu_time'] / single['cpu_time']:.2f}x")
     if single and net2:
         print(f"- the ring network alone on two cores / single scan, wall time: {net2['real_time'] / single['real_time']:.2f}x")
-    if single and windows:
-        print(f"- the same with 126-beam windows (blended) on one core / single scan, CPU time: "
-              f"{windows['cpu_time'] / single['cpu_time']:.2f}x")
+    if net1 and net2:
+        print(f"- the ring network, one core / two cores: {net1['cpu_time'] / net2['real_time']:.2f}x faster")
+    window2 = rows.get("BM_WindowNetwork/cores:2/real_time")
+    if single and window2:
+        print(f"- one 126-beam window, one core / two cores: {single['cpu_time'] / window2['real_time']:.2f}x faster")
     if single:
         print(f"- single-scan efficiency: **{single['efficiency']:.3f}** of the measured FMA peak "
               f"({single.get('peak_GFLOPs', 0):.0f} GFLOP/s)")

@@ -5,5 +5,6 @@
 #include "io/load.hpp"
 #include "network.hpp"
 #include "ring.hpp"
+#include "split.hpp"
 #include "spec.hpp"
 #include "status.hpp"

@@ -108,20 +108,7 @@ class Network {
     run(ranges, scalar(1) / max_range_, hallucinated, max_range_, ws);
   }
 
-  // One inference shared by Parts threads: each thread calls this with its own Part (0 .. Parts - 1)
-  // and the same arguments and workspace, and computes the output rows [Part * n / Parts,
-  // (Part + 1) * n / Parts) of every layer. meet() is called `meetings` times between layers and
-  // must return only once every part has made that call (a barrier; parallel.hpp has one). The
-  // output is complete when every part has returned, and equals infer()'s bit for bit.
-  static constexpr int meetings = S::layers;
-  template <int Part, int Parts, class Meet>
-  void infer_part(const scalar* scaled_in, scalar* scaled_out, Workspace& ws, Meet&& meet) const noexcept {
-    run_part<Part, Parts>(scaled_in, scalar(1), scaled_out, scalar(1), ws, meet);
-  }
-  template <int Part, int Parts, class Meet>
-  void hallucinate_part(const scalar* ranges, scalar* hallucinated, Workspace& ws, Meet&& meet) const noexcept {
-    run_part<Part, Parts>(ranges, scalar(1) / max_range_, hallucinated, max_range_, ws, meet);
-  }
+  // Split over several threads: infer_part in split.hpp.
 
   // The range s that scales metres to [0, 1] (30 m for the paper's S300 lasers).
   scalar max_range() const noexcept { return max_range_; }
@@ -149,60 +136,44 @@ class Network {
                   "hallucinate: the scan's scalar type differs from the network's");
   }
 
-  struct NoMeet {
-    void operator()() const noexcept {}
-  };
   void run(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws) const noexcept {
-    NoMeet none;
-    run_part<0, 1>(in, in_scale, out, out_scale, ws, none);
+    guard_input<scalar, beams>(in, in_scale, std::get<0>(ws.activations_).row(0));
+    wrap_margins<0>(ws);
+    run_layer<0>(ws);
+    apply_head<typename S::gamma, scalar, beams>(ws.raw_output_.data(), out_scale, out);
   }
 
-  template <int Part, int Parts, class Meet>
-  void run_part(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws,
-                Meet& meet) const noexcept {
-    static_assert(Parts >= 1 && Part >= 0 && Part < Parts, "hallucinate: Part must be in [0, Parts)");
-    constexpr int first = Part * beams / Parts, last = (Part + 1) * beams / Parts;
-    guard_input<scalar, last - first>(in + first, in_scale, std::get<0>(ws.activations_).row(first));
-    wrap_margins<0, Part, Parts>(ws);
-    if constexpr (Parts > 1) meet();
-    run_layer<0, Part, Parts>(ws, meet);
-    apply_head<typename S::gamma, scalar, last - first>(ws.raw_output_.data() + first, out_scale, out + first);
-  }
-
-  template <int l, int Part, int Parts, class Meet>
-  void run_layer(Workspace& ws, Meet& meet) const noexcept {
+  template <int l>
+  void run_layer(Workspace& ws) const noexcept {
     const auto& layer = std::get<l>(layers_);
     const scalar* x = std::get<l>(ws.activations_).row(0);
     if constexpr (l == S::layers - 1) {
       static_assert(layer_type<l>::out_channels == 1, "hallucinate: the last layer must have one channel");
-      convolve<false, false, Part, Parts>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
+      convolve<false, false>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
     } else {
       scalar* y = std::get<l + 1>(ws.activations_).row(0);
       if constexpr (S::skip_source(l) >= 0) {
-        convolve<true, true, Part, Parts>(layer, x, y, std::get<S::skip_source(l) + 1>(ws.activations_).row(0));
+        convolve<true, true>(layer, x, y, std::get<S::skip_source(l) + 1>(ws.activations_).row(0));
       } else {
-        convolve<true, false, Part, Parts>(layer, x, y, static_cast<const scalar*>(nullptr));
+        convolve<true, false>(layer, x, y, static_cast<const scalar*>(nullptr));
       }
-      wrap_margins<l + 1, Part, Parts>(ws);
-      if constexpr (Parts > 1) meet();
-      run_layer<l + 1, Part, Parts>(ws, meet);
+      wrap_margins<l + 1>(ws);
+      run_layer<l + 1>(ws);
     }
   }
 
-  // A ring's margins hold the rows across the seam: the left margin copies the last rows (which the
-  // last part computed), the right margin the first rows (part 0's). Linear specs keep zero margins.
-  template <int a, int Part, int Parts>
+  // A ring's margins hold the rows across the seam: the left margin copies the last rows, the right
+  // margin the first rows. Linear specs keep zero margins.
+  template <int a>
   static void wrap_margins(Workspace& ws) noexcept {
     if constexpr (S::ring) {
       using A = std::tuple_element_t<a, typename tuples::activations>;
       constexpr int n = A::length, c = A::channels;
-      static_assert(A::margin_right <= n / Parts && n - A::margin_left >= (Parts - 1) * n / Parts,
-                    "hallucinate: a ring level is too short for its margins at this many parts");
+      static_assert(A::margin_left <= n && A::margin_right <= n,
+                    "hallucinate: a ring level is shorter than its margins");
       A& act = std::get<a>(ws.activations_);
-      if constexpr (Part == Parts - 1)
-        for (int i = 0; i < A::margin_left * c; ++i) act.row(-A::margin_left)[i] = act.row(n - A::margin_left)[i];
-      if constexpr (Part == 0)
-        for (int i = 0; i < A::margin_right * c; ++i) act.row(n)[i] = act.row(0)[i];
+      for (int i = 0; i < A::margin_left * c; ++i) act.row(-A::margin_left)[i] = act.row(n - A::margin_left)[i];
+      for (int i = 0; i < A::margin_right * c; ++i) act.row(n)[i] = act.row(0)[i];
     }
   }
 

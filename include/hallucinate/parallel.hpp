@@ -1,11 +1,12 @@
-// SecondCore: one helper thread that computes half of every inference (Network::infer_part 1 of 2)
+// SecondCore: one helper thread that computes half of every inference (infer_part 1 of 2, split.hpp)
 // while the caller computes the other half, for a ring of 720 beams or any network too slow for one
 // core. Set-up (the constructor starts the thread) allocates; infer() and hallucinate() do not, and
-// give the same bits as Network::infer. The two halves meet between layers (8 meetings for the
-// default shape) by spinning on two counters; a partner that is late (descheduled on a busy
-// machine) makes the other yield its core instead of burning it. Between scans the helper spins for
-// `idle_spin` and then sleeps on a condition variable, so it costs no core at 25 Hz; waking it takes
-// the kernel's wake-up latency, which the caller can hide by calling wake() when a scan is expected.
+// give the same bits as Network::infer. The halves share nothing but the input and the output: each
+// recomputes the halo rows it needs, so the two threads meet only at the start and at the end of an
+// inference. A partner that is late (descheduled on a busy machine) makes the other yield its core
+// instead of burning it. Between scans the helper spins for `idle_spin` and then sleeps on a
+// condition variable, so it costs no core at 25 Hz; waking it takes the kernel's wake-up latency,
+// which the caller can hide by calling wake() when a scan is expected.
 #pragma once
 
 #include <atomic>
@@ -14,6 +15,7 @@
 #include <mutex>
 #include <thread>
 
+#include "split.hpp"
 #include "spin.hpp"
 
 namespace hallucinate {
@@ -33,18 +35,21 @@ class SecondCore {
   SecondCore(const SecondCore&) = delete;
   SecondCore& operator=(const SecondCore&) = delete;
 
-  // Scaled in, scaled out, as Network::infer; `ws` is used by both threads for this call. One caller
-  // thread per SecondCore.
-  template <class Net>
-  void infer(const Net& net, const typename Net::scalar* in, typename Net::scalar* out,
-             typename Net::Workspace& ws) noexcept {
-    run<Net, false>(net, in, out, ws);
+  static constexpr int parts = 2;  // what process() in scan/hallucinator.hpp asks a runner
+
+  // Scaled in, scaled out, as Network::infer; `split` holds both halves' activations for this call.
+  // One caller thread per SecondCore.
+  template <class S>
+  void infer(const Network<S>& net, const typename S::scalar* in, typename S::scalar* out,
+             SplitWorkspace<S, 2>& split) noexcept {
+    run(net, in, typename S::scalar(1), out, typename S::scalar(1), split);
   }
   // Metres in, metres out, as Network::hallucinate.
-  template <class Net>
-  void hallucinate(const Net& net, const typename Net::scalar* in, typename Net::scalar* out,
-                   typename Net::Workspace& ws) noexcept {
-    run<Net, true>(net, in, out, ws);
+  template <class S>
+  void hallucinate(const Network<S>& net, const typename S::scalar* in, typename S::scalar* out,
+                   SplitWorkspace<S, 2>& split) noexcept {
+    using T = typename S::scalar;
+    run(net, in, T(1) / net.max_range(), out, net.max_range(), split);
   }
   // Starts the helper spinning again for `idle_spin` (e.g. shortly before the next scan is due).
   void wake() noexcept {
@@ -55,9 +60,6 @@ class SecondCore {
   std::thread::native_handle_type helper_thread() { return helper_.native_handle(); }
 
  private:
-  // Each counter is written by one thread only: at a meeting each side bumps its own and waits for
-  // the other's, so the line it waits on moves once per meeting (a shared counter both sides
-  // increment would bounce three times).
   using Counter = CacheLineCounter;
   static void wait_until(const std::atomic<unsigned long>& v, unsigned long at_least) noexcept {
     for (int spins = 0; v.load(std::memory_order_acquire) < at_least; ++spins) {
@@ -68,52 +70,40 @@ class SecondCore {
       }
     }
   }
-  struct Meet {
-    Counter* mine;
-    const Counter* other;
-    unsigned long count;
-    void operator()() noexcept {
-      ++count;
-      mine->value.store(count, std::memory_order_release);
-      wait_until(other->value, count);
-    }
-  };
 
-  struct Job {
-    void (*part)(const Job&, Meet&) noexcept = nullptr;
+  // The helper's half. Written by the caller before it bumps `ticket` on the same cache line, so the
+  // helper gets the job with the line that tells it there is one.
+  struct alignas(64) Post {
+    std::atomic<unsigned long> ticket{0};
+    void (*part)(const Post&) noexcept = nullptr;
     const void* net = nullptr;
     const void* in = nullptr;
     void* out = nullptr;
-    void* ws = nullptr;
+    void* split = nullptr;
+    double in_scale = 1, out_scale = 1;
   };
 
-  template <class Net, bool Metres, int Part>
-  static void run_part(const Job& job, Meet& meet) noexcept {
-    const Net& net = *static_cast<const Net*>(job.net);
-    using T = typename Net::scalar;
-    const T* in = static_cast<const T*>(job.in);
-    T* out = static_cast<T*>(job.out);
-    auto& ws = *static_cast<typename Net::Workspace*>(job.ws);
-    if constexpr (Metres) {
-      net.template hallucinate_part<Part, 2>(in, out, ws, meet);
-    } else {
-      net.template infer_part<Part, 2>(in, out, ws, meet);
-    }
+  template <class S, int Part>
+  static void run_part(const Post& job) noexcept {
+    using T = typename S::scalar;
+    infer_part<Part, 2>(*static_cast<const Network<S>*>(job.net), static_cast<const T*>(job.in), T(job.in_scale),
+                        static_cast<T*>(job.out), T(job.out_scale), *static_cast<SplitWorkspace<S, 2>*>(job.split));
   }
 
-  template <class Net, bool Metres>
-  void run(const Net& net, const typename Net::scalar* in, typename Net::scalar* out,
-           typename Net::Workspace& ws) noexcept {
-    job_.part = &run_part<Net, Metres, 1>;
-    job_.net = &net;
-    job_.in = in;
-    job_.out = out;
-    job_.ws = &ws;
-    const unsigned long ticket = posted_.value.load(std::memory_order_relaxed) + 1;
-    posted_.value.store(ticket, std::memory_order_seq_cst);  // publishes job_
+  template <class S>
+  void run(const Network<S>& net, const typename S::scalar* in, typename S::scalar in_scale,
+           typename S::scalar* out, typename S::scalar out_scale, SplitWorkspace<S, 2>& split) noexcept {
+    post_.part = &run_part<S, 1>;
+    post_.net = &net;
+    post_.in = in;
+    post_.out = out;
+    post_.split = &split;
+    post_.in_scale = double(in_scale);  // exact: a float or double round-trips through double
+    post_.out_scale = double(out_scale);
+    const unsigned long ticket = post_.ticket.load(std::memory_order_relaxed) + 1;
+    post_.ticket.store(ticket, std::memory_order_seq_cst);  // publishes the job
     if (sleeping_.load(std::memory_order_seq_cst)) notify();
-    Meet meet{&caller_met_, &helper_met_, caller_met_.value.load(std::memory_order_relaxed)};
-    run_part<Net, Metres, 0>(job_, meet);
+    infer_part<0, 2>(net, in, in_scale, out, out_scale, split);
     wait_until(finished_.value, ticket);
   }
 
@@ -127,13 +117,13 @@ class SecondCore {
     for (;;) {
       auto spin_until = std::chrono::steady_clock::now() + idle_spin_;
       int spins = 0;
-      while (posted_.value.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_acquire)) {
+      while (post_.ticket.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_acquire)) {
         cpu_relax();
         if (++spins % 256 == 0 && std::chrono::steady_clock::now() > spin_until) {
           std::unique_lock<std::mutex> lock(mutex_);
           sleeping_.store(true, std::memory_order_seq_cst);
           wake_.wait(lock, [&] {
-            return posted_.value.load(std::memory_order_seq_cst) != seen || stop_.load() ||
+            return post_.ticket.load(std::memory_order_seq_cst) != seen || stop_.load() ||
                    wakes_.value.load(std::memory_order_seq_cst) != seen_wakes;
           });
           sleeping_.store(false, std::memory_order_seq_cst);
@@ -142,18 +132,16 @@ class SecondCore {
         }
       }
       if (stop_.load(std::memory_order_acquire)) return;
-      seen = posted_.value.load(std::memory_order_acquire);
-      Meet meet{&helper_met_, &caller_met_, helper_met_.value.load(std::memory_order_relaxed)};
-      job_.part(job_, meet);
+      seen = post_.ticket.load(std::memory_order_acquire);
+      post_.part(post_);
       finished_.value.store(seen, std::memory_order_release);
     }
   }
 
   std::chrono::microseconds idle_spin_;
-  Job job_{};
-  Counter posted_, finished_;        // jobs handed to the helper, jobs it has finished
-  Counter caller_met_, helper_met_;  // meetings each side has reached, over all jobs
-  Counter wakes_;                    // wake() calls
+  Post post_;                 // the job handed to the helper, and how many so far
+  Counter finished_;          // jobs the helper has finished
+  Counter wakes_;             // wake() calls
   std::atomic<bool> sleeping_{false}, stop_{false};
   std::mutex mutex_;
   std::condition_variable wake_;

@@ -1,6 +1,6 @@
 // The ring network (ring.hpp) against PyTorch run on the ring unrolled into one long window, its
 // seamlessness (turning the scan turns the output), agreement with the window network's interior,
-// and the split over two cores (infer_part, SecondCore) bit for bit.
+// and the split over several parts (infer_part, split.hpp) and two cores (SecondCore) bit for bit.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -149,36 +149,100 @@ TEST_CASE("the ring equals the window network's interior, 60 beams or more from 
   CHECK(differ_near_ends > 0);
 }
 
+// Parts 0 .. Parts - 1 of one inference, one after the other on this thread.
+template <int Parts, class S, int... p>
+void all_parts(const Network<S>& net, const float* in, float* out, SplitWorkspace<S, Parts>& split,
+               std::integer_sequence<int, p...>) {
+  (infer_part<p, Parts>(net, in, 1.0f, out, 1.0f, split), ...);
+}
+
+template <int Parts, class S>
+void check_parts(const Network<S>& net, unsigned seed) {
+  constexpr int n = S::beams;
+  auto ws = std::make_unique<typename Network<S>::Workspace>();
+  auto split = std::make_unique<SplitWorkspace<S, Parts>>();
+  std::vector<float> x = random_ring(seed), alone(n), parts(n, -1.0f);
+  x.resize(n);
+  net.infer(x.data(), alone.data(), *ws);
+  all_parts<Parts>(net, x.data(), parts.data(), *split, std::make_integer_sequence<int, Parts>{});
+  int differ = 0;
+  for (int j = 0; j < n; ++j) differ += alone[std::size_t(j)] != parts[std::size_t(j)];
+  CHECK_MESSAGE(differ == 0, differ << " of " << n << " beams differ with " << Parts << " parts");
+}
+
+TEST_CASE("an inference in 1, 2, 3 or 5 parts, each with its own halo rows, gives infer's bits") {
+  auto ring = load<DefaultRingSpec>("ring_authors_add_g2");
+  auto window = load<AuthorsSpec<Skip::add, two>>("authors_add_g2");
+  auto plain = load<AuthorsSpec<Skip::none, half>>("authors_none_g1_2");
+  auto paper = load<PaperSpec<>>("paper_add_g2");
+  auto plain_ring = load<Ring<AuthorsSpec<Skip::none, two>, ring_beams>>("ring_authors_none_g2");
+  check_parts<1>(*ring, 11);
+  check_parts<2>(*ring, 12);
+  check_parts<3>(*ring, 13);
+  check_parts<5>(*ring, 14);
+  check_parts<1>(*window, 15);
+  check_parts<2>(*window, 16);
+  check_parts<3>(*window, 17);
+  check_parts<5>(*window, 18);
+  check_parts<2>(*plain, 19);
+  check_parts<3>(*plain, 20);
+  check_parts<2>(*paper, 21);
+  check_parts<4>(*paper, 22);
+  check_parts<2>(*plain_ring, 23);
+  check_parts<3>(*plain_ring, 24);
+}
+
+TEST_CASE("a part computes its share plus a halo: more than half of the ring's rows, less than all") {
+  using P0 = detail::part_plan<DefaultRingSpec, 0, 2>;
+  using P1 = detail::part_plan<DefaultRingSpec, 1, 2>;
+  CHECK(P0::output[DefaultRingSpec::layers - 1].lo == 0);
+  CHECK(P0::output[DefaultRingSpec::layers - 1].hi == 359);
+  CHECK(P1::output[DefaultRingSpec::layers - 1].lo == 360);
+  CHECK(P0::input.lo < 0);         // part 0 reads across the seam, from the ring's end
+  CHECK(P1::input.hi >= 720);      // part 1 from its start
+  for (int l = 0; l < DefaultRingSpec::layers; ++l) {
+    const int n = DefaultRingSpec::length_out(l);
+    const int rows0 = P0::output[l].hi - P0::output[l].lo + 1, rows1 = P1::output[l].hi - P1::output[l].lo + 1;
+    CHECK(2 * rows0 >= n);
+    CHECK(rows0 < n);
+    CHECK(2 * rows1 >= n);
+    CHECK(rows1 < n);
+  }
+}
+
 TEST_CASE("one inference split over two threads gives infer's bits, for the ring and for a window") {
   auto ring = load<DefaultRingSpec>("ring_authors_add_g2");
   auto window = load<AuthorsSpec<Skip::add, two>>("authors_add_g2");
   SecondCore cores;
-  auto check = [&](const auto& net, auto& ws, unsigned seed) {
+  auto check = [&](const auto& net, auto& ws, auto& split, unsigned seed) {
     using Net = std::decay_t<decltype(net)>;
     constexpr int n = Net::beams;
-    std::vector<float> x = random_ring(seed), alone(n), split(n), metres(n), metres_split(n);
+    std::vector<float> x = random_ring(seed), alone(n), halves(n), metres(n), metres_halves(n);
     x.resize(n);
     for (int rep = 0; rep < 200; ++rep) {
       x[std::size_t(rep % n)] = float(rep % 7) / 6.0f;
       net.infer(x.data(), alone.data(), ws);
-      cores.infer(net, x.data(), split.data(), ws);
-      REQUIRE(std::equal(alone.begin(), alone.end(), split.begin()));
+      cores.infer(net, x.data(), halves.data(), split);
+      REQUIRE(std::equal(alone.begin(), alone.end(), halves.begin()));
     }
     for (auto& v : x) v *= net.max_range();
     net.hallucinate(x.data(), metres.data(), ws);
-    cores.hallucinate(net, x.data(), metres_split.data(), ws);
-    CHECK(std::equal(metres.begin(), metres.end(), metres_split.begin()));
+    cores.hallucinate(net, x.data(), metres_halves.data(), split);
+    CHECK(std::equal(metres.begin(), metres.end(), metres_halves.begin()));
   };
+  using Window = AuthorsSpec<Skip::add, two>;
   auto ring_ws = std::make_unique<Network<DefaultRingSpec>::Workspace>();
-  auto window_ws = std::make_unique<Network<AuthorsSpec<Skip::add, two>>::Workspace>();
-  check(*ring, *ring_ws, 3);
-  check(*window, *window_ws, 4);
+  auto window_ws = std::make_unique<Network<Window>::Workspace>();
+  auto ring_split = std::make_unique<SplitWorkspace<DefaultRingSpec, 2>>();
+  auto window_split = std::make_unique<SplitWorkspace<Window, 2>>();
+  check(*ring, *ring_ws, *ring_split, 3);
+  check(*window, *window_ws, *window_split, 4);
   // After the helper has gone to sleep, the next call wakes it; so does wake(), ahead of a call.
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  check(*ring, *ring_ws, 5);
+  check(*ring, *ring_ws, *ring_split, 5);
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
   cores.wake();
-  check(*window, *window_ws, 6);
+  check(*window, *window_ws, *window_split, 6);
 }
 
 TEST_CASE("a ring loads files made for its window shape and rejects others with a clear message") {

@@ -38,8 +38,9 @@ void use_ring() {
   typename Net::Scan a{}, b{};
   net->infer(a, b, *ws);
   SecondCore cores;
-  cores.infer(*net, a.data(), b.data(), *ws);
-  cores.hallucinate(*net, a.data(), b.data(), *ws);
+  auto split = std::make_unique<SplitWorkspace<S, 2>>();
+  cores.infer(*net, a.data(), b.data(), *split);
+  cores.hallucinate(*net, a.data(), b.data(), *split);
 }
 
 int main() {

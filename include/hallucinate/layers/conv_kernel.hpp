@@ -208,48 +208,27 @@ inline void run_phase_plain(const L& layer, const T* x, T* y, const T* add) noex
   }
 }
 
-// The positions of phase P whose output rows t = first + out_step * u fall in part Part of Parts
-// of the output: rows [Part * length_out / Parts, (Part + 1) * length_out / Parts).
-template <class L, int P, int Part, int Parts>
-struct part_of_phase {
-  static constexpr Phase ph = L::phase(P);
-  static constexpr int position_at(int row) {
-    const int d = row - ph.first;
-    const int u = d <= 0 ? 0 : (d + L::out_step - 1) / L::out_step;
-    return u < ph.count ? u : ph.count;
-  }
-  static constexpr int begin = position_at(Part * L::length_out / Parts);
-  static constexpr int end = position_at((Part + 1) * L::length_out / Parts);
-};
-
-template <class L, bool Relu, bool Skip, int Part, int Parts, class T, int... P>
+template <class L, bool Relu, bool Skip, class T, int... P>
 inline void run_phases(const L& layer, const T* x, T* y, const T* add, std::integer_sequence<int, P...>) noexcept {
 #if HALLUCINATE_SIMD
   constexpr int W = simd::lanes<T>;
   if constexpr (L::out_channels % W == 0) {
-    (run_phase<L, P, part_of_phase<L, P, Part, Parts>::begin, part_of_phase<L, P, Part, Parts>::end, Relu, Skip>(
-         layer, x, y, add),
-     ...);
+    (run_phase<L, P, 0, L::phase(P).count, Relu, Skip>(layer, x, y, add), ...);
     return;
   } else if constexpr (L::out_channels == 1 && L::in_channels % W == 0 && !Relu && !Skip) {
-    (run_phase_single_output<L, P, part_of_phase<L, P, Part, Parts>::begin, part_of_phase<L, P, Part, Parts>::end>(
-         layer, x, y),
-     ...);
+    (run_phase_single_output<L, P, 0, L::phase(P).count>(layer, x, y), ...);
     return;
   }
 #endif
-  (run_phase_plain<L, P, part_of_phase<L, P, Part, Parts>::begin, part_of_phase<L, P, Part, Parts>::end, Relu, Skip>(
-       layer, x, y, add),
-   ...);
+  (run_phase_plain<L, P, 0, L::phase(P).count, Relu, Skip>(layer, x, y, add), ...);
 }
 
 }  // namespace kernel
 
-// y = [relu](layer(x)) [+ add] for output rows [Part * length_out / Parts, (Part + 1) * length_out / Parts);
-// x, y, add point at row 0 of position-major buffers.
-template <bool Relu, bool Skip, int Part = 0, int Parts = 1, class L, class T>
+// y = [relu](layer(x)) [+ add]; x, y, add point at row 0 of position-major buffers.
+template <bool Relu, bool Skip, class L, class T>
 inline void convolve(const L& layer, const T* x, T* y, const T* add) noexcept {
-  kernel::run_phases<L, Relu, Skip, Part, Parts>(layer, x, y, add, std::make_integer_sequence<int, L::phase_count>{});
+  kernel::run_phases<L, Relu, Skip>(layer, x, y, add, std::make_integer_sequence<int, L::phase_count>{});
 }
 
 }  // namespace hallucinate

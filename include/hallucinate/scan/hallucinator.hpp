@@ -10,6 +10,7 @@
 #include <cstddef>
 
 #include "../network.hpp"
+#include "../split.hpp"
 #include "../status.hpp"
 #include "fuse.hpp"
 #include "grid.hpp"
@@ -45,8 +46,9 @@ struct Report {
 };
 
 // How process() runs the network: on the calling thread. hallucinate::SecondCore (parallel.hpp)
-// has the same infer() and splits each inference over two cores.
+// splits each inference over two cores (parts = 2), in the workspace's SplitWorkspace.
 struct OneCore {
+  static constexpr int parts = 1;
   template <class Net>
   void infer(const Net& net, const typename Net::scalar* in, typename Net::scalar* out,
              typename Net::Workspace& ws) noexcept {
@@ -80,6 +82,7 @@ class Hallucinator {
    private:
     friend class Hallucinator;
     typename Net::Workspace net_{};
+    SplitWorkspace<Spec, 2> split_{};  // for a SecondCore
     typename Net::Scan window_in_{}, window_out_{};
     std::array<scalar, MaxBeams> scaled_{}, hallucinated_{}, grid_in_{}, grid_out_{};
     std::array<BeamState, MaxBeams> states_{};
@@ -192,7 +195,7 @@ class Hallucinator {
     sanitise_all(ranges, s, ws, report);
     fill_grid(ws);
     if constexpr (ring_network) {
-      cores.infer(*net_, ws.grid_in_.data(), ws.grid_out_.data(), ws.net_);
+      infer(cores, ws.grid_in_.data(), ws.grid_out_.data(), ws);
       for (int j = 0; j < Net::beams; ++j) ws.grid_out_[at(j)] *= s;
     } else {
       run_windows(s, ws, cores);
@@ -304,12 +307,22 @@ class Hallucinator {
   }
 
   template <class Cores>
+  void infer(Cores& cores, const scalar* in, scalar* out, Workspace& ws) const noexcept {
+    static_assert(Cores::parts == 1 || Cores::parts == 2, "hallucinate: process() runs on OneCore or SecondCore");
+    if constexpr (Cores::parts == 1) {
+      cores.infer(*net_, in, out, ws.net_);
+    } else {
+      cores.infer(*net_, in, out, ws.split_);
+    }
+  }
+
+  template <class Cores>
   void run_windows(scalar s, Workspace& ws, Cores& cores) const noexcept {
     constexpr int n = Net::beams;
     for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] = scalar(0);
     for (int w = 0; w < windows_.count; ++w) {
       for (int t = 0; t < n; ++t) ws.window_in_[at(t)] = ws.grid_in_[at(windows_.beam(w, t))];
-      cores.infer(*net_, ws.window_in_.data(), ws.window_out_.data(), ws.net_);
+      infer(cores, ws.window_in_.data(), ws.window_out_.data(), ws);
       for (int t = 0; t < n; ++t) ws.grid_out_[at(windows_.beam(w, t))] += windows_.weight[at(t)] * ws.window_out_[at(t)];
     }
     for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] *= windows_.inverse_weight_sum[at(j)] * s;
