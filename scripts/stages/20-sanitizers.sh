@@ -17,7 +17,8 @@ build=$root/build/asan
 minimum=${HALLUCINATE_COVERAGE_MIN:-95}
 jobs=${HALLUCINATE_JOBS:-$(nproc)}  # parallel jobs; the machine's cores by default
 start=$SECONDS
-flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1"
+# -g1: line tables only, enough for file:line in every report, and a faster build than -g.
+flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1 -O1"
 # Single-threaded counter updates: atomic ones made the compute-heavy tests several times slower
 # under ASan; a racy count in the threaded tests can only be off by some hits, not turn a run line
 # into a missed one.
