@@ -116,3 +116,53 @@ TEST_CASE("a whole scan: counts add up, and no NaN or out-of-range value reaches
     CHECK(scaled[k] <= 1.0f);
   }
 }
+
+// sanitise() runs every rule on every beam and selects (no branch on the data); sanitise_beam is the
+// rules written out one by one. They must agree on every kind of reading, in every setting, for both
+// the vectorised body of the loop and its remainder.
+template <class R>
+void check_scan_equals_beams(const Sanitising& s, bool limits_from_geometry) {
+  const R special[] = {R(NAN), R(INFINITY), -R(INFINITY), R(0), R(-0.0), R(1), R(29.5), R(29.4999), R(0.05), R(0.0499),
+                       R(81.91), R(81.9104), R(81.9106), R(50), R(3e38), R(-3e38), R(1e-30), R(-1e-30), R(1e-45),
+                       R(30), R(31), R(-1)};
+  constexpr int n = 203;  // not a multiple of any vector width
+  R readings[n];
+  for (int k = 0; k < n; ++k)
+    readings[k] = k % 3 == 0 ? special[std::size_t(k / 3) % (sizeof special / sizeof special[0])] : R(0.37 * k);
+  ScanGeometry g;
+  g.count = n;
+  g.range_min = limits_from_geometry ? 0.05f : 0.0f;
+  g.range_max = limits_from_geometry ? 29.5f : 100.0f;
+  float scaled[n];
+  BeamState states[n];
+  const SanitiseCounts c = sanitise(readings, g, s, 30.0f, scaled, states);
+  SanitiseCounts expected;
+  int differ = 0;
+  for (int k = 0; k < n; ++k) {
+    float one = -1.0f;
+    const BeamState st = sanitise_beam(readings[k], s, double(g.range_min), double(g.range_max), 1.0f / 30.0f, one);
+    expected.add(st);
+    differ += st != states[k] || one != scaled[k];
+  }
+  CHECK_MESSAGE(differ == 0, differ << " of " << n << " beams differ");
+  CHECK(c.valid == expected.valid);
+  CHECK(c.too_far == expected.too_far);
+  CHECK(c.too_close == expected.too_close);
+  CHECK(c.invalid == expected.invalid);
+  CHECK(c.sentinel == expected.sentinel);
+}
+
+TEST_CASE("a whole scan at once gives sanitise_beam's state and value for every beam, in every setting") {
+  Sanitising nan_near = Sanitising::rep117();
+  nan_near.nan = Reading::too_close;
+  nan_near.below_range_min = Reading::no_return;
+  Sanitising sentinels = Sanitising::rep117();
+  sentinels.no_return_at(81.91f).no_return_at(50.0f);
+  Sanitising authors_sentinel = Sanitising::authors_training();
+  authors_sentinel.no_return_at(81.91f);
+  for (const Sanitising& s : {Sanitising::rep117(), Sanitising::authors_training(), nan_near, sentinels, authors_sentinel})
+    for (bool limits : {true, false}) {
+      check_scan_equals_beams<float>(s, limits);
+      check_scan_equals_beams<double>(s, limits);
+    }
+}

@@ -26,16 +26,17 @@ enum class InvalidBeams : std::uint8_t {
 template <class R>
 R fuse_beam(R laser, BeamState state, Reading nan_reading, R hallucinated, R range_min, R range_max, R horizon,
             InvalidBeams invalid) noexcept {
+  // Every case is computed and one is selected, with no branch on the data, so that a loop over a
+  // scan vectorises.
   const bool obstacle = hallucinated < horizon;
+  const bool finite = invalid == InvalidBeams::finite;
   const R at_least_min = hallucinated > range_min ? hallucinated : range_min;  // a costmap drops < range_min
-  if (state == BeamState::valid) {
-    if (!obstacle) return laser;
-    return at_least_min < laser ? at_least_min : laser;  // never farther than the laser
-  }
-  const bool near = state == BeamState::too_close || (state == BeamState::invalid && nan_reading == Reading::too_close);
-  if (near) return invalid == InvalidBeams::finite ? range_min : laser;  // already the closest statement
-  if (obstacle) return at_least_min;
-  return invalid == InvalidBeams::finite ? range_max : laser;
+  const R nearer = at_least_min < laser ? at_least_min : laser;                 // never farther than the laser
+  const bool near = (state == BeamState::too_close) | ((state == BeamState::invalid) & (nan_reading == Reading::too_close));
+  const R if_valid = obstacle ? nearer : laser;
+  const R if_near = finite ? range_min : laser;  // already the closest statement
+  const R if_other = obstacle ? at_least_min : (finite ? range_max : laser);
+  return state == BeamState::valid ? if_valid : (near ? if_near : if_other);
 }
 
 }  // namespace hallucinate::scan

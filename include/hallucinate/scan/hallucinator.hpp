@@ -299,6 +299,11 @@ class Hallucinator {
     for (int b = 0; b < offset_[at(lasers_count_)]; ++b) {
       const BeamSpan sp = spans_[at(b)];
       const scalar v = ws.scaled_[at(b)];
+      if (sp.count == 1) {  // the usual case (see fuse_all)
+        scalar& g = ws.grid_in_[at(sp.first)];
+        g = v < g ? v : g;
+        continue;
+      }
       for (int i = 0; i < sp.count; ++i) {
         scalar& g = ws.grid_in_[at(wrap(sp.first + i))];
         g = v < g ? v : g;
@@ -338,23 +343,40 @@ class Hallucinator {
       const double h = options_.horizon > 0.0f && double(options_.horizon) < auto_horizon ? double(options_.horizon)
                                                                                           : auto_horizon;
       const R horizon = static_cast<R>(h);
+      // The network's range of each beam: the nearest of the grid beams it overlaps.
+      // (A beam on exactly one grid beam, the usual case, skips the loop: a branch on the geometry,
+      // not on the data.)
       for (int k = 0; k < g.count; ++k) {
         const BeamSpan sp = spans_[at(o + k)];
         scalar nearest = s;
-        for (int i = 0; i < sp.count; ++i) {
-          const scalar v = ws.grid_out_[at(wrap(sp.first + i))];
+        if (sp.count == 1) {
+          const scalar v = ws.grid_out_[at(sp.first)];
           nearest = v < nearest ? v : nearest;
+        } else {
+          for (int i = 0; i < sp.count; ++i) {
+            const scalar v = ws.grid_out_[at(wrap(sp.first + i))];
+            nearest = v < nearest ? v : nearest;
+          }
         }
         ws.hallucinated_[at(o + k)] = nearest;
-        const R laser = ranges[l][k];
-        const R hallucinated = static_cast<R>(nearest);
-        const R fused = options_.fusion == Fusion::raw
-                            ? hallucinated
-                            : fuse_beam(laser, ws.states_[at(o + k)], options_.sanitising.nan, hallucinated, range_min,
-                                        range_max, horizon, options_.invalid_beams);
-        report.closer += fused < laser || (fused == fused && laser != laser);
-        out[l][k] = fused;
       }
+      // Fusion, beam by beam, with no branch on the data (the loop vectorises).
+      const R* laser = ranges[l];
+      R* fused_out = out[l];
+      const scalar* hallucinated = ws.hallucinated_.data() + o;
+      const BeamState* states = ws.states_.data() + o;
+      const Reading nan_reading = options_.sanitising.nan;
+      const InvalidBeams invalid = options_.invalid_beams;
+      const bool raw = options_.fusion == Fusion::raw;
+      int closer = 0;
+      for (int k = 0; k < g.count; ++k) {
+        const R in = laser[k], network = static_cast<R>(hallucinated[k]);
+        const R conservative = fuse_beam(in, states[k], nan_reading, network, range_min, range_max, horizon, invalid);
+        const R fused = raw ? network : conservative;
+        closer += (fused < in) | ((fused == fused) & (in != in));
+        fused_out[k] = fused;
+      }
+      report.closer += closer;
     }
   }
 

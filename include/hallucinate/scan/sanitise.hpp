@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "../status.hpp"
 #include "view.hpp"
@@ -123,18 +124,57 @@ BeamState sanitise_beam(R r, const Sanitising& s, double range_min, double range
   return BeamState::valid;
 }
 
-// A whole scan: scaled[k] and states[k] for every beam, and the counts.
+namespace detail {
+// sanitise_beam's rules for a whole scan without a branch on the data: every rule is evaluated for
+// every beam and the first that applies (NaN, sentinel, too close, too far, valid) picks the state
+// and the value, so the loop vectorises and a scan full of NaN costs what a clean one does.
+template <bool Sentinels, class R, class T>
+SanitiseCounts sanitise_all(const R* ranges, int count, const Sanitising& s, double range_min, double range_max,
+                            T inv_max_range, T* scaled, BeamState* states) noexcept {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double lo = s.range_limits ? range_min : -inf, hi = s.range_limits ? range_max : inf;
+  const T nan_value = s.nan == Reading::no_return ? T(1) : T(0);
+  const T near_value = s.below_range_min == Reading::too_close ? T(0) : T(1);
+  int valid = 0, too_far = 0, too_close = 0, invalid = 0, sentinel = 0;
+  for (int k = 0; k < count; ++k) {
+    const double d = static_cast<double>(ranges[k]);
+    // Bitwise operators, not || and &&: no short circuit, so no branch.
+    const bool is_nan = d != d;
+    const bool is_sentinel = (!is_nan) & (Sentinels && s.is_sentinel(d));
+    const bool special = is_nan | is_sentinel;
+    const bool below = (!special) & ((d < lo) | (d == -inf));  // NaN compares false everywhere
+    const bool far = (!special) & (!below) & (d >= hi);          // +inf is >= any limit
+    T v = static_cast<T>(d) * inv_max_range;
+    v = v < T(0) ? T(0) : v;
+    v = v > T(1) ? T(1) : v;
+    v = far ? T(1) : v;
+    v = below ? near_value : v;
+    v = is_sentinel ? T(1) : v;
+    scaled[k] = is_nan ? nan_value : v;
+    const int state = far * int(BeamState::too_far) + below * int(BeamState::too_close) +
+                      is_nan * int(BeamState::invalid) + is_sentinel * int(BeamState::sentinel);
+    states[k] = static_cast<BeamState>(state);
+    valid += !(special | below | far);
+    too_far += far;
+    too_close += below;
+    invalid += is_nan;
+    sentinel += is_sentinel;
+  }
+  SanitiseCounts c;
+  c.valid = valid, c.too_far = too_far, c.too_close = too_close, c.invalid = invalid, c.sentinel = sentinel;
+  return c;
+}
+}  // namespace detail
+
+// A whole scan: scaled[k] and states[k] for every beam, and the counts; beam for beam what
+// sanitise_beam gives (sanitise_test checks it on every kind of reading).
 template <class R, class T>
 SanitiseCounts sanitise(const R* ranges, const ScanGeometry& g, const Sanitising& s, T max_range, T* scaled,
                         BeamState* states) noexcept {
-  SanitiseCounts counts;
   const T inv = T(1) / max_range;
-  for (int k = 0; k < g.count; ++k) {
-    const BeamState st = sanitise_beam(ranges[k], s, double(g.range_min), double(g.range_max), inv, scaled[k]);
-    states[k] = st;
-    counts.add(st);
-  }
-  return counts;
+  if (s.sentinel_count == 0)
+    return detail::sanitise_all<false>(ranges, g.count, s, double(g.range_min), double(g.range_max), inv, scaled, states);
+  return detail::sanitise_all<true>(ranges, g.count, s, double(g.range_min), double(g.range_max), inv, scaled, states);
 }
 
 }  // namespace hallucinate::scan
