@@ -23,9 +23,6 @@ if(TARGET hallucinate_sim)
     if(EXISTS ${PROJECT_SOURCE_DIR}/weights/default.safetensors)
       add_test(NAME control_loop_stops_before_table COMMAND control_loop --no-sleep)
       set_tests_properties(control_loop_stops_before_table PROPERTIES PASS_REGULAR_EXPRESSION "stopped before the table")
-      # Known gap of the shipped model (docs/tables.md): it does not yet see this table top well enough.
-      # WILL_FAIL turns the test red once a model that does ships; then remove it.
-      set_tests_properties(control_loop_stops_before_table PROPERTIES WILL_FAIL TRUE)
     else()
       message(STATUS "control_loop_stops_before_table: no weights/default.safetensors yet, test not added")
     endif()
