@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <hallucinate/hallucinate.hpp>
+#include <hallucinate/parallel.hpp>
 #include <hallucinate/scan/scan.hpp>
 
 #include "../support/files.hpp"
@@ -336,5 +337,22 @@ TEST_CASE("ring beams no laser sees are filled as configured and flagged uncover
       }
     }
     CHECK(uncovered == 720 - 361);
+  }
+}
+
+TEST_CASE("windows on two cores: each window split over a SecondCore gives the one-core output bit for bit") {
+  Rig one, two;
+  const ScanGeometry g = laser(541, 0.5, -135.0);
+  REQUIRE(one.h->configure(g).ok());
+  REQUIRE(two.h->configure(g).ok());
+  SecondCore cores;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::vector<float> in = room_scan(g, 0.1 * seed, seed);
+    std::vector<float> a(in.size()), b(in.size());
+    const Report ra = one.h->process(in.data(), a.data(), *one.ws);
+    const Report rb = two.h->process(in.data(), b.data(), *two.ws, cores);
+    CHECK(ra.closer == rb.closer);
+    CHECK(std::equal(a.begin(), a.end(), b.begin(), same_reading));
+    for (int j = 0; j < one.h->grid().beams; ++j) REQUIRE(one.ws->network_output()[j] == two.ws->network_output()[j]);
   }
 }
