@@ -67,7 +67,7 @@ const Network<S>& network() {
 
 template <class S>
 void run(benchmark::State& state, bool two_cores) {
-  using H = scan::Hallucinator<S, 2048, lasers>;
+  using H = scan::Hallucinator<S, 2048, lasers, 2>;
   auto robot = std::make_unique<Robot>();
   auto h = std::make_unique<H>(network<S>());
   auto ws = std::make_unique<typename H::Workspace>();

@@ -17,6 +17,8 @@ hallucinate_compile_fail(scan_length scan_length.cpp
   "scan_length_must_equal_network_beams<128, 126>")
 hallucinate_compile_fail(output_padding output_padding.cpp
   "output_padding_must_be_below_stride<4, 2, 2>")
+hallucinate_compile_fail(one_core_hallucinator one_core_hallucinator.cpp
+  "process\\(\\) on a SecondCore needs Hallucinator<Spec, MaxBeams, MaxLasers, 2>")
 # The control: a valid spec in the same harness compiles (so the harness itself works).
 add_test(NAME compile_ok_control
   COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include -I${EIGEN3_INCLUDE_DIR}

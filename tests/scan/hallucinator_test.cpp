@@ -341,7 +341,12 @@ TEST_CASE("ring beams no laser sees are filled as configured and flagged uncover
 }
 
 TEST_CASE("windows on two cores: each window split over a SecondCore gives the one-core output bit for bit") {
-  Rig one, two;
+  using H2 = Hallucinator<DefaultSpec, 2048, 3, 2>;
+  Rig one;
+  struct {
+    std::unique_ptr<H2> h = std::make_unique<H2>(network());
+    std::unique_ptr<H2::Workspace> ws = std::make_unique<H2::Workspace>();
+  } two;
   const ScanGeometry g = laser(541, 0.5, -135.0);
   REQUIRE(one.h->configure(g).ok());
   REQUIRE(two.h->configure(g).ok());

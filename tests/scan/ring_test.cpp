@@ -22,7 +22,7 @@ using namespace hallucinate::scan;
 
 namespace {
 using RingNet = Network<DefaultRingSpec>;
-using H = Hallucinator<DefaultRingSpec, 2048, 3>;
+using H = Hallucinator<DefaultRingSpec, 2048, 3, 2>;
 
 const RingNet& ring_network() {
   static const std::unique_ptr<RingNet> net = [] {

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "../network.hpp"
 #include "../split.hpp"
@@ -46,7 +47,7 @@ struct Report {
 };
 
 // How process() runs the network: on the calling thread. hallucinate::SecondCore (parallel.hpp)
-// splits each inference over two cores (parts = 2), in the workspace's SplitWorkspace.
+// splits each inference over two cores (parts = 2) for a Hallucinator with CoreCount 2.
 struct OneCore {
   static constexpr int parts = 1;
   template <class Net>
@@ -56,7 +57,9 @@ struct OneCore {
   }
 };
 
-template <class Spec, int MaxBeams = 2048, int MaxLasers = 3>
+// CoreCount 2 lets process() run the network on a SecondCore too; its Workspace then also holds both
+// halves' activations (SplitWorkspace<Spec, 2>: about 44 KB for DefaultSpec, 190 KB for the ring).
+template <class Spec, int MaxBeams = 2048, int MaxLasers = 3, int CoreCount = 1>
 class Hallucinator {
  public:
   using Net = Network<Spec>;
@@ -67,6 +70,8 @@ class Hallucinator {
   static constexpr int max_lasers = MaxLasers;
   static_assert(MaxBeams >= Net::beams, "hallucinate: MaxBeams must hold at least one window");
   static_assert(MaxLasers >= 1, "hallucinate: at least one laser");
+  static_assert(CoreCount == 1 || CoreCount == 2, "hallucinate: a Hallucinator runs on 1 or 2 cores (CoreCount)");
+  static constexpr int core_count = CoreCount;
 
   // One per thread: the network's activations and every per-scan buffer.
   class Workspace {
@@ -81,8 +86,9 @@ class Hallucinator {
 
    private:
     friend class Hallucinator;
+    struct NoSplit {};
     typename Net::Workspace net_{};
-    SplitWorkspace<Spec, 2> split_{};  // for a SecondCore
+    std::conditional_t<CoreCount == 2, SplitWorkspace<Spec, 2>, NoSplit> split_{};  // for a SecondCore
     typename Net::Scan window_in_{}, window_out_{};
     std::array<scalar, MaxBeams> scaled_{}, hallucinated_{}, grid_in_{}, grid_out_{};
     std::array<BeamState, MaxBeams> states_{};
@@ -314,9 +320,12 @@ class Hallucinator {
   template <class Cores>
   void infer(Cores& cores, const scalar* in, scalar* out, Workspace& ws) const noexcept {
     static_assert(Cores::parts == 1 || Cores::parts == 2, "hallucinate: process() runs on OneCore or SecondCore");
+    static_assert(Cores::parts <= CoreCount,
+                  "hallucinate: process() on a SecondCore needs Hallucinator<Spec, MaxBeams, MaxLasers, 2>, "
+                  "whose Workspace holds both halves");
     if constexpr (Cores::parts == 1) {
       cores.infer(*net_, in, out, ws.net_);
-    } else {
+    } else if constexpr (CoreCount == 2) {
       cores.infer(*net_, in, out, ws.split_);
     }
   }
