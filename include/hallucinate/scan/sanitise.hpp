@@ -132,6 +132,7 @@ template <bool Sentinels, class R, class T>
 SanitiseCounts sanitise_all(const R* ranges, int count, const Sanitising& s, double range_min, double range_max,
                             T inv_max_range, T* scaled, BeamState* states) noexcept {
   constexpr double inf = std::numeric_limits<double>::infinity();
+  constexpr double largest = static_cast<double>(std::numeric_limits<T>::max());
   const double lo = s.range_limits ? range_min : -inf, hi = s.range_limits ? range_max : inf;
   const T nan_value = s.nan == Reading::no_return ? T(1) : T(0);
   const T near_value = s.below_range_min == Reading::too_close ? T(0) : T(1);
@@ -144,7 +145,10 @@ SanitiseCounts sanitise_all(const R* ranges, int count, const Sanitising& s, dou
     const bool special = is_nan | is_sentinel;
     const bool below = (!special) & ((d < lo) | (d == -inf));  // NaN compares false everywhere
     const bool far = (!special) & (!below) & (d >= hi);          // +inf is >= any limit
-    T v = static_cast<T>(d) * inv_max_range;
+    // Every beam is converted, so huge doubles are first held at T's largest value (the conversion of
+    // a value beyond it is undefined); such beams end up at 1 (or as too far) either way.
+    const double held = d < -largest ? -largest : (d < largest ? d : largest);  // NaN -> largest
+    T v = static_cast<T>(held) * inv_max_range;
     v = v < T(0) ? T(0) : v;
     v = v > T(1) ? T(1) : v;
     v = far ? T(1) : v;
