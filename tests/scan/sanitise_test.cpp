@@ -117,9 +117,36 @@ TEST_CASE("a whole scan: counts add up, and no NaN or out-of-range value reaches
   }
 }
 
-// sanitise() runs every rule on every beam and selects (no branch on the data); sanitise_beam is the
-// rules written out one by one. They must agree on every kind of reading, in every setting, for both
-// the vectorised body of the loop and its remainder.
+// docs/scan.md's sanitising rules written out one by one, in their order: the oracle for the
+// library's branch-free loop, which evaluates every rule on every beam and selects.
+template <class R, class T>
+BeamState rules_one_by_one(R r, const Sanitising& s, double range_min, double range_max, T inv_max_range,
+                           T& scaled) {
+  const T far = T(1), near = T(0);
+  const double d = static_cast<double>(r);
+  if (d != d) {
+    scaled = s.nan == Reading::no_return ? far : near;
+    return BeamState::invalid;
+  }
+  if (s.is_sentinel(d)) {
+    scaled = far;
+    return BeamState::sentinel;
+  }
+  if ((std::isinf(d) && d < 0.0) || (s.range_limits && d < range_min)) {
+    scaled = s.below_range_min == Reading::too_close ? near : far;
+    return BeamState::too_close;
+  }
+  if ((std::isinf(d) && d > 0.0) || (s.range_limits && d >= range_max)) {
+    scaled = far;
+    return BeamState::too_far;
+  }
+  const T v = static_cast<T>(d) * inv_max_range;
+  scaled = v < near ? near : (v > far ? far : v);
+  return BeamState::valid;
+}
+
+// sanitise() must agree with the rules one by one on every kind of reading, in every setting, for
+// both the vectorised body of the loop and its remainder; so must sanitise_beam.
 template <class R>
 void check_scan_equals_beams(const Sanitising& s, bool limits_from_geometry) {
   const R special[] = {R(NAN), R(INFINITY), -R(INFINITY), R(0), R(-0.0), R(1), R(29.5), R(29.4999), R(0.05), R(0.0499),
@@ -139,10 +166,11 @@ void check_scan_equals_beams(const Sanitising& s, bool limits_from_geometry) {
   SanitiseCounts expected;
   int differ = 0;
   for (int k = 0; k < n; ++k) {
-    float one = -1.0f;
-    const BeamState st = sanitise_beam(readings[k], s, double(g.range_min), double(g.range_max), 1.0f / 30.0f, one);
+    float one = -1.0f, beam = -1.0f;
+    const BeamState st = rules_one_by_one(readings[k], s, double(g.range_min), double(g.range_max), 1.0f / 30.0f, one);
+    const BeamState st_beam = sanitise_beam(readings[k], s, double(g.range_min), double(g.range_max), 1.0f / 30.0f, beam);
     expected.add(st);
-    differ += st != states[k] || one != scaled[k];
+    differ += st != states[k] || one != scaled[k] || st != st_beam || one != beam;
   }
   CHECK_MESSAGE(differ == 0, differ << " of " << n << " beams differ");
   CHECK(c.valid == expected.valid);
@@ -152,7 +180,7 @@ void check_scan_equals_beams(const Sanitising& s, bool limits_from_geometry) {
   CHECK(c.sentinel == expected.sentinel);
 }
 
-TEST_CASE("a whole scan at once gives sanitise_beam's state and value for every beam, in every setting") {
+TEST_CASE("a whole scan at once gives the rules' state and value for every beam, in every setting") {
   Sanitising nan_near = Sanitising::rep117();
   nan_near.nan = Reading::too_close;
   nan_near.below_range_min = Reading::no_return;

@@ -156,7 +156,7 @@ class Hallucinator {
       for (int k = 0; k < laser.geometry.count; ++k) {
         const BeamSpan sp = grid_.span(laser.yaw + laser.geometry.angle(k), width);
         spans_[at(offset_[at(l)] + k)] = sp;
-        for (int i = 0; i < sp.count; ++i) covered_[at(wrap(sp.first + i))] = true;
+        for_each_grid_beam(sp, [&](int j) { covered_[at(j)] = true; });
       }
     }
     configured_ = true;
@@ -220,6 +220,16 @@ class Hallucinator {
     return s;
   }
   int wrap(int j) const noexcept { return j < grid_.beams ? j : j - grid_.beams; }
+  // f(grid beam) for each grid beam a laser beam overlaps, wrapping round a ring. A beam on exactly
+  // one grid beam, the usual case, skips the loop: a branch on the geometry, not on the data.
+  template <class F>
+  void for_each_grid_beam(BeamSpan sp, F&& f) const noexcept {
+    if (sp.count == 1) {
+      f(sp.first);
+      return;
+    }
+    for (int i = 0; i < sp.count; ++i) f(wrap(sp.first + i));
+  }
 
   Status check(const Laser* lasers, int count, const Options& o) const noexcept {
     if (lasers == nullptr || count < 1 || count > MaxLasers)
@@ -305,15 +315,10 @@ class Hallucinator {
     for (int b = 0; b < offset_[at(lasers_count_)]; ++b) {
       const BeamSpan sp = spans_[at(b)];
       const scalar v = ws.scaled_[at(b)];
-      if (sp.count == 1) {  // the usual case (see fuse_all)
-        scalar& g = ws.grid_in_[at(sp.first)];
+      for_each_grid_beam(sp, [&](int j) {
+        scalar& g = ws.grid_in_[at(j)];
         g = v < g ? v : g;
-        continue;
-      }
-      for (int i = 0; i < sp.count; ++i) {
-        scalar& g = ws.grid_in_[at(wrap(sp.first + i))];
-        g = v < g ? v : g;
-      }
+      });
     }
   }
 
@@ -353,20 +358,12 @@ class Hallucinator {
                                                                                           : auto_horizon;
       const R horizon = static_cast<R>(h);
       // The network's range of each beam: the nearest of the grid beams it overlaps.
-      // (A beam on exactly one grid beam, the usual case, skips the loop: a branch on the geometry,
-      // not on the data.)
       for (int k = 0; k < g.count; ++k) {
-        const BeamSpan sp = spans_[at(o + k)];
         scalar nearest = s;
-        if (sp.count == 1) {
-          const scalar v = ws.grid_out_[at(sp.first)];
+        for_each_grid_beam(spans_[at(o + k)], [&](int j) {
+          const scalar v = ws.grid_out_[at(j)];
           nearest = v < nearest ? v : nearest;
-        } else {
-          for (int i = 0; i < sp.count; ++i) {
-            const scalar v = ws.grid_out_[at(wrap(sp.first + i))];
-            nearest = v < nearest ? v : nearest;
-          }
-        }
+        });
         ws.hallucinated_[at(o + k)] = nearest;
       }
       // Fusion, beam by beam, with no branch on the data (the loop vectorises).

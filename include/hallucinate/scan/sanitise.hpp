@@ -95,39 +95,11 @@ struct Sanitising {
   }
 };
 
-// One reading: its state, and in `scaled` the network input in [0, 1] (range / max_range).
-// Never lets NaN through: every branch below assigns a finite value.
-template <class R, class T>
-BeamState sanitise_beam(R r, const Sanitising& s, double range_min, double range_max, T inv_max_range,
-                        T& scaled) noexcept {
-  const T far = T(1), near = T(0);
-  const double d = static_cast<double>(r);
-  if (d != d) {
-    scaled = s.nan == Reading::no_return ? far : near;
-    return BeamState::invalid;
-  }
-  if (s.is_sentinel(d)) {
-    scaled = far;
-    return BeamState::sentinel;
-  }
-  const bool below = (std::isinf(d) && d < 0.0) || (s.range_limits && d < range_min);
-  if (below) {
-    scaled = s.below_range_min == Reading::too_close ? near : far;
-    return BeamState::too_close;
-  }
-  if ((std::isinf(d) && d > 0.0) || (s.range_limits && d >= range_max)) {
-    scaled = far;
-    return BeamState::too_far;
-  }
-  const T v = static_cast<T>(d) * inv_max_range;
-  scaled = v < near ? near : (v > far ? far : v);
-  return BeamState::valid;
-}
-
 namespace detail {
-// sanitise_beam's rules for a whole scan without a branch on the data: every rule is evaluated for
-// every beam and the first that applies (NaN, sentinel, too close, too far, valid) picks the state
-// and the value, so the loop vectorises and a scan full of NaN costs what a clean one does.
+// The rules for `count` readings, without a branch on the data: every rule is evaluated for every
+// beam and the first that applies (NaN, sentinel, too close, too far, valid) picks the state and the
+// value, so the loop vectorises and a scan full of NaN costs what a clean one does. Every value
+// assigned is finite: no NaN reaches the network.
 template <bool Sentinels, class R, class T>
 SanitiseCounts sanitise_all(const R* ranges, int count, const Sanitising& s, double range_min, double range_max,
                             T inv_max_range, T* scaled, BeamState* states) noexcept {
@@ -168,17 +140,32 @@ SanitiseCounts sanitise_all(const R* ranges, int count, const Sanitising& s, dou
   c.valid = valid, c.too_far = too_far, c.too_close = too_close, c.invalid = invalid, c.sentinel = sentinel;
   return c;
 }
+
+// Without named sentinels the sentinel test compiles away.
+template <class R, class T>
+SanitiseCounts sanitise_n(const R* ranges, int count, const Sanitising& s, double range_min, double range_max,
+                          T inv_max_range, T* scaled, BeamState* states) noexcept {
+  if (s.sentinel_count == 0)
+    return sanitise_all<false>(ranges, count, s, range_min, range_max, inv_max_range, scaled, states);
+  return sanitise_all<true>(ranges, count, s, range_min, range_max, inv_max_range, scaled, states);
+}
 }  // namespace detail
 
-// A whole scan: scaled[k] and states[k] for every beam, and the counts; beam for beam what
-// sanitise_beam gives (sanitise_test checks it on every kind of reading).
+// One reading: its state, and in `scaled` the network input in [0, 1] (range / max_range).
+template <class R, class T>
+BeamState sanitise_beam(R r, const Sanitising& s, double range_min, double range_max, T inv_max_range,
+                        T& scaled) noexcept {
+  BeamState state = BeamState::valid;
+  detail::sanitise_n(&r, 1, s, range_min, range_max, inv_max_range, &scaled, &state);
+  return state;
+}
+
+// A whole scan: scaled[k] and states[k] for every beam, and the counts.
 template <class R, class T>
 SanitiseCounts sanitise(const R* ranges, const ScanGeometry& g, const Sanitising& s, T max_range, T* scaled,
                         BeamState* states) noexcept {
-  const T inv = T(1) / max_range;
-  if (s.sentinel_count == 0)
-    return detail::sanitise_all<false>(ranges, g.count, s, double(g.range_min), double(g.range_max), inv, scaled, states);
-  return detail::sanitise_all<true>(ranges, g.count, s, double(g.range_min), double(g.range_max), inv, scaled, states);
+  return detail::sanitise_n(ranges, g.count, s, double(g.range_min), double(g.range_max), T(1) / max_range, scaled,
+                            states);
 }
 
 }  // namespace hallucinate::scan
