@@ -68,6 +68,11 @@ void remember(int cycle, const std::array<float, beams>& ranges, const hallucina
   memory_count[slot] = n;
 }
 
+// How far a point (robot frame) is from the robot's front if it lies in its swept corridor [m].
+double gap_ahead(double ahead, double lateral) {
+  return ahead > 0 && std::fabs(lateral) <= robot_radius ? ahead - robot_radius : INFINITY;
+}
+
 // The nearest remembered obstacle in the robot's swept corridor, measured from its front [m].
 double clearance_ahead(const hallucinate::sim::Pose2D& pose) {
   double nearest = INFINITY;
@@ -76,8 +81,7 @@ double clearance_ahead(const hallucinate::sim::Pose2D& pose) {
     for (int i = 0; i < memory_count[m]; ++i) {
       const Point& p = memory[m][static_cast<std::size_t>(i)];
       const double dx = p.x - pose.x, dy = p.y - pose.y;
-      const double ahead = dx * c + dy * s, lateral = -dx * s + dy * c;
-      if (ahead > 0 && std::fabs(lateral) <= robot_radius) nearest = std::min(nearest, ahead - robot_radius);
+      nearest = std::min(nearest, gap_ahead(dx * c + dy * s, -dx * s + dy * c));
     }
   return nearest;
 }
@@ -88,8 +92,7 @@ double clearance_in(const std::array<float, beams>& ranges, const hallucinate::s
   for (std::size_t k = 0; k < ranges.size(); ++k) {
     const double r = ranges[k];
     if (!std::isfinite(r)) continue;
-    const double ahead = r * std::cos(spec.angle(k)), lateral = r * std::sin(spec.angle(k));
-    if (ahead > 0 && std::fabs(lateral) <= robot_radius) nearest = std::min(nearest, ahead - robot_radius);
+    nearest = std::min(nearest, gap_ahead(r * std::cos(spec.angle(k)), r * std::sin(spec.angle(k))));
   }
   return nearest;
 }
