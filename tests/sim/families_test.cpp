@@ -12,8 +12,13 @@ const Recipe& default_recipe() {
   return r;
 }
 
-std::vector<Scene> scenes_of(const std::string& split, int count) {
-  const Recipe& r = default_recipe();
+// The recipe the shipped model is trained on: the default splits plus tables across passages.
+const Recipe& passages_recipe() {
+  static const Recipe r = load_recipe(std::string(HALLUCINATE_SIM_RECIPES) + "/tables_passages.recipe");
+  return r;
+}
+
+std::vector<Scene> scenes_of(const std::string& split, int count, const Recipe& r = default_recipe()) {
   for (const SplitSpec& s : r.splits)
     if (s.name == split) {
       std::vector<Scene> out;
@@ -134,4 +139,71 @@ TEST_CASE("sampled robot poses keep the robot radius clear of every obstacle") {
           CHECK(distance_to(part.footprint, {p->x, p->y}) >= r.truth.robot_radius);
     }
   }
+}
+
+namespace {
+
+// Whether point p lies in a wall, glass or not (not in a door leaf: a closed door still stands in
+// a doorway, and the doorway is what this looks for).
+bool in_wall(const Scene& s, Vec2 p) {
+  for (const Part& part : s.parts) {
+    const Family f = s.objects[part.object].family;
+    if ((f == Family::wall || f == Family::glass_wall || f == Family::window) && distance_to(part.footprint, p) == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("tables across doorways: the top spans a doorway, the legs stand beyond both jambs") {
+  std::size_t tables = 0;
+  for (const Scene& s : scenes_of("train_doorway_tables", 40, passages_recipe())) {
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+      if (s.objects[k].variant != "four_legs_over_doorway") continue;
+      ++tables;
+      CHECK(s.objects[k].family == Family::table);
+      const auto parts = parts_of(s, k);
+      REQUIRE(parts.size() == 5);  // top + 4 legs
+      const Pose2D c = s.objects[k].pose;
+      const Vec2 u{std::cos(c.yaw), std::sin(c.yaw)}, n{-u.y, u.x};
+      // The legs' extent along the long axis and the top's half width across it.
+      double leg_lo = inf, leg_hi = -inf, half_width = 0;
+      for (const Part* p : parts) {
+        if (p->footprint.kind == Footprint::Kind::circle) {
+          const double t = (p->footprint.centre.x - c.x) * u.x + (p->footprint.centre.y - c.y) * u.y;
+          leg_lo = std::min(leg_lo, t), leg_hi = std::max(leg_hi, t);
+        } else {
+          for (std::size_t v = 0; v < p->footprint.vertex_count; ++v)
+            half_width = std::max(half_width, std::abs((p->footprint.vertices[v].x - c.x) * n.x + (p->footprint.vertices[v].y - c.y) * n.y));
+        }
+      }
+      // On one side, a wall within 0.45 m of the long edge with a doorway's opening (at least 0.7 m:
+      // the narrowest door, 0.8 m, less a glass wall's frame) whose jambs both lie between the legs.
+      bool spans = false;
+      for (const double side : {-1.0, 1.0}) {
+        auto wall_behind = [&](double t) {
+          for (double d = half_width; d <= half_width + 0.45; d += 0.01)
+            if (in_wall(s, {c.x + t * u.x + side * d * n.x, c.y + t * u.y + side * d * n.y})) return true;
+          return false;
+        };
+        bool jamb = false;  // a wall seen since the first leg
+        double open = 0;
+        for (double t = leg_lo; t <= leg_hi; t += 0.01) {
+          if (!wall_behind(t)) {
+            open += 0.01;
+            continue;
+          }
+          spans |= jamb && open >= 0.7;  // an opening closed by walls on both sides
+          jamb = true, open = 0;
+        }
+      }
+      CHECK_MESSAGE(spans, s.name << ": table " << k << " does not span a doorway");
+    }
+  }
+  CHECK(tables >= 30);
+}
+
+TEST_CASE("no table spans a doorway unless the mix asks: the default splits have none") {
+  for (const Scene& s : scenes_of("train", 60))
+    for (const ObjectInfo& o : s.objects) CHECK(o.variant != "four_legs_over_doorway");
 }

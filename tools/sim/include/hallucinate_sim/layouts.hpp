@@ -29,11 +29,20 @@ struct WallFace {
   Vec2 a, b, in;
 };
 
+// A doorway cut out of a wall: its centre, the wall's direction (unit), its width and the wall's
+// thickness.
+struct Doorway {
+  Vec2 centre, along;
+  double width, wall_thickness;
+  std::size_t keep_clear;  // index of its box in Layout::keep_clear
+};
+
 // Shell of one scene, as the furniture placer needs it.
 struct Layout {
   std::vector<WallFace> faces;   // interior faces of walls
   std::vector<Region> interiors; // rooms / corridors furniture may go in
   std::vector<Obb> keep_clear;   // door swings and doorways
+  std::vector<Doorway> doorways; // every doorway (no random numbers drawn to record them)
   std::string kind;
 };
 
@@ -69,6 +78,7 @@ inline void build_wall(Scene& s, Layout& lay, Rng& r, const MixSpec& m, Vec2 a, 
     const double w = o.s1 - o.s0;
     const std::string& leaf = choose(r, m.door_leaf);
     const Vec2 mid = a + (0.5 * (o.s0 + o.s1)) * u;
+    lay.doorways.push_back({mid, u, w, t, lay.keep_clear.size()});
     lay.keep_clear.push_back({mid, yaw, 0.5 * w + 0.1, m.doorway_clearance});  // doorway, both sides
     if (leaf == "none") continue;
     const DoorLeaf type = leaf == "solid" ? DoorLeaf::solid : leaf == "glass_panel" ? DoorLeaf::glass_panel : DoorLeaf::full_glass;

@@ -50,6 +50,12 @@ class Placer {
 
   // Places without checking against box `except` (a chair pushed under its own table).
   bool at(Pose2D p, Maker make, int except = -1) { return try_place(p, make, except); }
+  // Places without checking against the doorways' keep-clear boxes (door swings still count).
+  bool at_over_doorways(Pose2D p, Maker make) {
+    std::vector<bool> skip(taken_.size(), false);
+    for (const Doorway& d : lay_.doorways) skip[d.keep_clear] = true;
+    return try_place(p, make, -1, &skip);
+  }
 
  private:
   bool inside(const Obb& b) const {
@@ -65,11 +71,12 @@ class Placer {
     }
     return false;
   }
-  bool try_place(Pose2D p, const Maker& make, int except = -1) {
+  bool try_place(Pose2D p, const Maker& make, int except = -1, const std::vector<bool>* skip = nullptr) {
     const Obb box = make(p, false);
     if (!inside(box)) return false;
     for (std::size_t k = 0; k < taken_.size(); ++k)
-      if (static_cast<int>(k) != except && overlaps(box, taken_[k], 0.05)) return false;
+      if (static_cast<int>(k) != except && !(skip && k < skip->size() && (*skip)[k]) && overlaps(box, taken_[k], 0.05))
+        return false;
     make(p, true);
     taken_.push_back(box);
     return true;
@@ -150,6 +157,33 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
       const Pose2D p = along_x ? Pose2D{along, across, pi / 2 + jitter} : Pose2D{across, along, jitter};
       if (place.at(p, [&](Pose2D q, bool build) {
             if (build) add_table(s, q, t, "four_legs_across");
+            return table_obb(q, t);
+          }))
+        break;
+    }
+  }
+  // Tables across a doorway: parallel to the wall, the top spanning the doorway with the legs
+  // beyond both jambs (length = doorway width + 0.3-1.0 m), the near edge 0.02-0.4 m from the wall
+  // face, on either side of the wall, at a random offset along it, yaw +-0.05 rad. Only the
+  // doorway's keep-clear box is ignored (an open door's swing is not). Drawn only when the mix asks
+  // (tables_across_doorways, default 0; then no random number is drawn).
+  for (int k = m.tables_across_doorways.hi > 0 && !lay.doorways.empty() ? draw(r, m.tables_across_doorways) : 0; k > 0; --k) {
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      const Doorway& d = lay.doorways[static_cast<std::size_t>(r.integer(0, static_cast<int>(lay.doorways.size()) - 1))];
+      TableSize t = random_table(r, false);
+      t.length = d.width + r.uniform(0.3, 1.0);
+      t.width = std::min(t.width, t.length);
+      const double side = r.chance(0.5) ? 1.0 : -1.0;
+      const Vec2 n{-d.along.y, d.along.x};
+      const double gap = r.uniform(0.02, 0.4);
+      // Legs (centres at half length - inset - radius) at least 0.03 m beyond each jamb.
+      const double slack = 0.5 * t.length - t.leg_inset - t.leg_radius - 0.5 * d.width - 0.03;
+      if (slack <= 0) continue;
+      const double offset = r.uniform(-slack, slack), jitter = r.uniform(-0.05, 0.05);
+      const Vec2 c = d.centre + offset * d.along + (side * (0.5 * d.wall_thickness + gap + 0.5 * t.width)) * n;
+      const Pose2D p{c.x, c.y, std::atan2(d.along.y, d.along.x) + jitter};
+      if (place.at_over_doorways(p, [&](Pose2D q, bool build) {
+            if (build) add_table(s, q, t, "four_legs_over_doorway");
             return table_obb(q, t);
           }))
         break;

@@ -38,6 +38,7 @@ struct MixSpec {
   IntRange tables_perpendicular{0, 2};
   IntRange tables_free{0, 1};
   IntRange tables_across{0, 0};  // tables spanning a passage (corridor) from wall to wall
+  IntRange tables_across_doorways{0, 0};  // tables parallel to a wall, spanning one of its doorways
   double pedestal_table_probability = 0.25;
   IntRange desks{0, 2};
   IntRange chairs_free{0, 2};
@@ -95,6 +96,7 @@ inline void read_mix(SectionReader& r, MixSpec& m) {
   r.count("tables_perpendicular", m.tables_perpendicular, 0, 10);
   r.count("tables_free", m.tables_free, 0, 10);
   r.count("tables_across", m.tables_across, 0, 10);
+  r.count("tables_across_doorways", m.tables_across_doorways, 0, 10);
   r.real("pedestal_table_probability", m.pedestal_table_probability, 0, 1);
   r.count("desks", m.desks, 0, 10);
   r.count("chairs_free", m.chairs_free, 0, 20);
