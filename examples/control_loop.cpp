@@ -188,5 +188,12 @@ int main(int argc, char** argv) {
               hit ? "TOUCHED the table" : stopped ? "stopped before the table" : "still driving", raw_ahead);
   std::printf("latency per cycle (hallucinate + fuse + remember + decide): min %.1f us, median %.1f us, max %.1f us\n",
               latency_us.front(), latency_us[latency_us.size() / 2], latency_us.back());
+  // The kernels' speed follows the compiler flags (layers/simd.hpp): say which, so the figure is read
+  // right (a plain Release build is 128-bit SSE2 on x86-64; -march=native may be several times faster).
+#if HALLUCINATE_SIMD
+  std::printf("kernels: %d-bit vectors (as compiled)\n", hallucinate::simd::bytes * 8);
+#else
+  std::printf("kernels: plain loops (no vector extensions)\n");
+#endif
   return hit ? 1 : 0;
 }
