@@ -20,14 +20,18 @@ if [ ! -e "$weights" ]; then
 fi
 cmake --build "$build" -j"$jobs" --target "${targets[@]}"
 
+build=$(cd "$build" && pwd)
+weights=$(realpath "$weights")
 cli="$build/tools/cli/hallucinate"
 rm -rf "$out"
 mkdir -p "$out/scenes"
 "$build/tools/sim/hallucinate-sim" demos --out "$out/scenes" 2> /dev/null
+out=$(cd "$out" && pwd)
 for x in "$out"/scenes/*_x.txt; do
   name=$(basename "$x" _x.txt)
-  "$cli" --weights "$weights" --truth "$out/scenes/${name}_y.txt" --svg "$out/$name.svg" \
-         --output "$out/${name}_hallucinated.txt" --verbose "$x" 2>&1 | sed "s|$out/scenes/||"
+  # From inside scenes/, so the pictures' titles name the scan file, not this machine's path.
+  (cd "$out/scenes" && "$cli" --weights "$weights" --truth "${name}_y.txt" --svg "$out/$name.svg" \
+     --output "$out/${name}_hallucinated.txt" --verbose "${name}_x.txt" 2>&1)
 done
 "$build/tools/planner/hallucinate-planner" --weights "$weights" --svg "$out/planner_table_blocking_door.svg"
 echo

@@ -16,7 +16,9 @@ SPLITS = [("test", "test (unseen scenes of the default mix)"),
           ("test_lone_objects", "lone objects"),
           ("test_glass", "glass"),
           ("test_passages", "corridors blocked by tables"),
-          ("test_doorways", "tables in front of doorways")]
+          ("test_doorways", "tables in front of doorways"),
+          ("test_doorway_tables", "tables spanning a doorway"),
+          ("test_doorway_tables_deep", "tables spanning a doorway, deep rooms behind")]
 
 
 def stage(path):
@@ -33,6 +35,7 @@ def main():
     p.add_argument("--work", required=True)
     p.add_argument("--out", required=True, help="the model card to write")
     p.add_argument("--weights-out", required=True, help="the weights file to write")
+    p.add_argument("--train-splits", required=True, nargs="+", help="the training splits, in the order joined")
     a = p.parse_args()
     st = [stage(f"{a.work}/stage{i}.log") for i in (1, 2, 3)]
     ev = {}
@@ -58,10 +61,11 @@ file; every figure below comes from that run's logs and `hallucinate-eval`.
 - Data: `hallucinate-sim generate --recipe tools/sim/recipes/tables_passages.recipe` (seed 2018, S300
   preset: 0.5 degree beams, 30 m max range, laser at 0.21 m, robot height 1.5 m, analytic ground
   truth, domain-randomised furniture). That is the default recipe's splits, unchanged, plus corridors
-  blocked by tables and rooms with tables in front of doorways (why: [docs/tables.md](../docs/tables.md)).
-  Trained on train + train_passages + train_doorways ({st[0]['pairs']} pairs), validated on the
-  default val split; every test split holds scenes no training split has. The simulator's demo
-  scenes are not in any split.
+  blocked by tables, rooms with tables in front of doorways and tables spanning doorways (why:
+  [docs/tables.md](../docs/tables.md)).
+  Trained on {" + ".join(a.train_splits)}
+  ({st[0]['pairs']} pairs), validated on the default val split; every test split holds scenes no
+  training split has. The simulator's demo scenes are not in any split.
 - Preprocessing: NaN and +inf -> 30 m, / 30, clamp to [0, 1]; target min(x, y).
 - Recipe: Adam, batch 32, RMSLE on scaled values, flip p = 0.5, Gaussian input noise sigma 0.02 m,
   one thread, in three stages, each starting from the previous stage's best:
@@ -80,18 +84,16 @@ file; every figure below comes from that run's logs and `hallucinate-eval`.
   Training is deterministic for a given seed, thread count (here 1), trainer build and CPU vector
   width (this file: AVX-512). Another thread count, another -march or a later change to the
   trainer's summation order gives a slightly different model, not the same bits.
-- Limits: trained on simulated scans only. It does not yet see the table top in the demo scenes
-  "table across a corridor" and "table blocking a door" well enough for the planner to route
-  around it (see README and docs/tables.md); how the recipe compares with the paper: docs/table1.md
-  and docs/training.md.
+- Limits: trained on simulated scans only. It does not yet see the table top in the demo scene
+  "table blocking a door" well enough for the planner to route around it (see README and
+  docs/tables.md); how the recipe compares with the paper: docs/table1.md and docs/training.md.
 """
     open(a.out, "w").write(card)
 
     tensors, meta = load_file(f"{a.work}/model.safetensors")
     for k in ("dataset", "init"):  # this run's scratch paths
         meta.pop(k, None)
-    meta["dataset"] = ("hallucinate-sim, tools/sim/recipes/tables_passages.recipe: train + train_passages + "
-                       "train_doorways")
+    meta["dataset"] = "hallucinate-sim, tools/sim/recipes/tables_passages.recipe: " + " + ".join(a.train_splits)
     meta["recipe"] = "tools/train/train_shipped.sh: " + "; ".join(
         f"lr {lrs[i]} seed {i} {s['epochs']} epochs best {s['best_epoch']}" for i, s in enumerate(st))
     meta["test_rmsle"] = f"{ev['test'][1]:.6f}"

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Trains the shipped model, weights/default.safetensors, from nothing (Table I configuration 0: skip
 # add, gamma 2, noise 0.02 m): the tables_passages dataset (the default recipe plus corridors blocked
-# by tables and tables in front of doorways, docs/tables.md), its three training splits joined in
-# the order train, train_passages, train_doorways, then three stages at falling learning rates, one
-# thread (a run is bit-for-bit repeatable for a given thread count and CPU vector width), and the
-# evaluation and the model card (tools/train/model_card.py) that quote what this run printed.
+# by tables, tables in front of doorways and tables spanning doorways, docs/tables.md), its five
+# training splits joined in the order of train_splits below, then three stages at falling learning
+# rates, one thread (a run is bit-for-bit repeatable for a given thread count and CPU vector width),
+# and the evaluation and the model card (tools/train/model_card.py) that quote what this run printed.
 #   usage: tools/train/train_shipped.sh BUILD WORK      (BUILD: a build with the tools; WORK: scratch)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -13,12 +13,13 @@ work=$2
 mkdir -p "$work"
 data=$work/dataset
 "$build/tools/sim/hallucinate-sim" generate --recipe "$root/tools/sim/recipes/tables_passages.recipe" --out "$data"
-/usr/bin/python3 - "$data" <<'EOF'
+train_splits=(train train_passages train_doorways train_doorway_tables train_doorway_tables_deep)
+/usr/bin/python3 - "$data" "${train_splits[@]}" <<'EOF'
 import sys
 import numpy as np
 d = sys.argv[1]
 for axis in ("x", "y"):
-    parts = [np.load(f"{d}/{split}_{axis}.npy") for split in ("train", "train_passages", "train_doorways")]
+    parts = [np.load(f"{d}/{split}_{axis}.npy") for split in sys.argv[2:]]
     np.save(f"{d}/train_all_{axis}.npy", np.concatenate(parts))
 EOF
 train=$build/tools/train/hallucinate-train
@@ -31,7 +32,7 @@ common=(--train-x "$data/train_all_x.npy" --train-y "$data/train_all_y.npy" --va
   --epochs 15 --seed 2 | tee "$work/stage3.log"
 "$build/tools/train/hallucinate-eval" --weights "$work/model.safetensors" --data "$data" --split test \
   --split test_perpendicular_tables --split test_lone_objects --split test_glass --split test_passages \
-  --split test_doorways | tee "$work/eval.txt"
+  --split test_doorways --split test_doorway_tables --split test_doorway_tables_deep | tee "$work/eval.txt"
 /usr/bin/python3 "$root/tools/train/model_card.py" --work "$work" --out "$work/MODEL_CARD.md" \
-  --weights-out "$work/default.safetensors"
+  --weights-out "$work/default.safetensors" --train-splits "${train_splits[@]}"
 echo "trained: $work/default.safetensors and $work/MODEL_CARD.md (copy both into weights/ to ship)"
