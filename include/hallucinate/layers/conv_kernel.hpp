@@ -55,6 +55,32 @@ constexpr Blocking choose_blocking(int count, int out_vectors, int registers) {
 }
 
 #if HALLUCINATE_SIMD
+// Both block kernels' prologue: every accumulator of output vector v starts at its bias.
+template <int TB, int OB, class T, class L>
+HALLUCINATE_INLINE void start_with_bias(const L& layer, int v0, simd::vec<T> (&acc)[TB][OB]) noexcept {
+  constexpr int W = simd::lanes<T>;
+  for (int v = 0; v < OB; ++v) {
+    const simd::vec<T> b = simd::load(layer.bias.data() + (v0 + v) * W);
+    for (int j = 0; j < TB; ++j) acc[j][v] = b;
+  }
+}
+
+// And their epilogue: [relu], [+ the skip input], store at the phase's output rows.
+template <class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
+HALLUCINATE_INLINE void finish_block(simd::vec<T> (&acc)[TB][OB], int u0, int v0, T* y, const T* add) noexcept {
+  constexpr int W = simd::lanes<T>, Out = L::out_channels;
+  constexpr Phase ph = L::phase(P);
+  for (int j = 0; j < TB; ++j) {
+    const int t = ph.first + L::out_step * (u0 + j);
+    for (int v = 0; v < OB; ++v) {
+      simd::vec<T> r = acc[j][v];
+      if constexpr (Relu) r = simd::relu<T>(r);
+      if constexpr (Skip) r += simd::load(add + t * Out + (v0 + v) * W);
+      simd::store(y + t * Out + (v0 + v) * W, r);
+    }
+  }
+}
+
 // y (row stride Out) = [relu](bias + sum_taps x * w) [+ add], for positions u0 .. u0 + TB - 1 of phase P.
 template <class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
 HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, const T* add) noexcept {
@@ -62,10 +88,7 @@ HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, 
   constexpr int W = simd::lanes<T>, In = L::in_channels, Out = L::out_channels;
   constexpr Phase ph = L::phase(P);
   V acc[TB][OB];
-  for (int v = 0; v < OB; ++v) {
-    const V b = simd::load(layer.bias.data() + (v0 + v) * W);
-    for (int j = 0; j < TB; ++j) acc[j][v] = b;
-  }
+  start_with_bias<TB, OB, T>(layer, v0, acc);
   for (int q = 0; q < ph.taps; ++q) {
     const T* xr = x + (u0 * L::in_step + ph.offset[q]) * In;
     const T* w = layer.weight.data() + static_cast<long>(ph.tap[q]) * In * Out + v0 * W;
@@ -81,15 +104,7 @@ HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, 
       }
     }
   }
-  for (int j = 0; j < TB; ++j) {
-    const int t = ph.first + L::out_step * (u0 + j);
-    for (int v = 0; v < OB; ++v) {
-      V r = acc[j][v];
-      if constexpr (Relu) r = simd::relu<T>(r);
-      if constexpr (Skip) r += simd::load(add + t * Out + (v0 + v) * W);
-      simd::store(y + t * Out + (v0 + v) * W, r);
-    }
-  }
+  finish_block<L, P, TB, OB, Relu, Skip>(acc, u0, v0, y, add);
 }
 
 // Few output vectors (OB = 1 or 2, e.g. 16 or 32 channels in AVX-512): the block kernel would
@@ -104,10 +119,7 @@ HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, 
   constexpr int low = ph.offset[0] < ph.offset[ph.taps - 1] ? ph.offset[0] : ph.offset[ph.taps - 1];
   constexpr int high = ph.offset[0] > ph.offset[ph.taps - 1] ? ph.offset[0] : ph.offset[ph.taps - 1];
   V acc[TB][OB];
-  for (int v = 0; v < OB; ++v) {
-    const V b = simd::load(layer.bias.data() + (v0 + v) * W);
-    for (int j = 0; j < TB; ++j) acc[j][v] = b;
-  }
+  start_with_bias<TB, OB, T>(layer, v0, acc);
   const T* xr = x + u0 * S * In;
   for (int i = 0; i < In; ++i) {
     V w[Phase::max_taps][OB];
@@ -127,15 +139,7 @@ HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, 
       }
     }
   }
-  for (int j = 0; j < TB; ++j) {
-    const int t = ph.first + L::out_step * (u0 + j);
-    for (int v = 0; v < OB; ++v) {
-      V r = acc[j][v];
-      if constexpr (Relu) r = simd::relu<T>(r);
-      if constexpr (Skip) r += simd::load(add + t * Out + (v0 + v) * W);
-      simd::store(y + t * Out + (v0 + v) * W, r);
-    }
-  }
+  finish_block<L, P, TB, OB, Relu, Skip>(acc, u0, v0, y, add);
 }
 
 // Positions [U0, U1) of phase P.
