@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include <hallucinate/hallucinate.hpp>
@@ -23,6 +24,8 @@ using namespace hallucinate::scan;
 namespace {
 using RingNet = Network<DefaultRingSpec>;
 using H = Hallucinator<DefaultRingSpec, 2048, 3, 2>;
+// The ring covers 360 degrees in one inference: no window plan, no window buffers to carry.
+static_assert(std::is_empty_v<H::Windows>, "a ring Hallucinator must not hold a window plan");
 
 const RingNet& ring_network() {
   static const std::unique_ptr<RingNet> net = [] {

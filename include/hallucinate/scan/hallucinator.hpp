@@ -72,6 +72,10 @@ class Hallucinator {
   static_assert(MaxLasers >= 1, "hallucinate: at least one laser");
   static_assert(CoreCount == 1 || CoreCount == 2, "hallucinate: a Hallucinator runs on 1 or 2 cores (CoreCount)");
   static constexpr int core_count = CoreCount;
+  // A window network blends overlapping windows; a ring network covers the ring in one inference and
+  // carries no window plan or window buffers.
+  struct NoWindows {};
+  using Windows = std::conditional_t<ring_network, NoWindows, WindowPlan<scalar, Net::beams, MaxBeams>>;
 
   // One per thread: the network's activations and every per-scan buffer.
   class Workspace {
@@ -89,7 +93,9 @@ class Hallucinator {
     struct NoSplit {};
     typename Net::Workspace net_{};
     std::conditional_t<CoreCount == 2, SplitWorkspace<Spec, 2>, NoSplit> split_{};  // for a SecondCore
-    typename Net::Scan window_in_{}, window_out_{};
+    struct NoWindowBuffers {};
+    using WindowBuffer = std::conditional_t<ring_network, NoWindowBuffers, typename Net::Scan>;
+    WindowBuffer window_in_{}, window_out_{};
     std::array<scalar, MaxBeams> scaled_{}, hallucinated_{}, grid_in_{}, grid_out_{};
     std::array<BeamState, MaxBeams> states_{};
     std::array<int, MaxLasers + 1> offset_{};
@@ -168,7 +174,7 @@ class Hallucinator {
   // The output geometry of a laser: the input's, beam for beam.
   const ScanGeometry& geometry(int laser = 0) const noexcept { return lasers_[at(laser)].geometry; }
   const Grid& grid() const noexcept { return grid_; }
-  const WindowPlan<scalar, Net::beams, MaxBeams>& windows() const noexcept { return windows_; }
+  const Windows& windows() const noexcept { return windows_; }  // empty (NoWindows) for a ring network
   bool covered(int grid_beam) const noexcept { return covered_[at(grid_beam)]; }
   const Options& options() const noexcept { return options_; }
 
@@ -393,7 +399,7 @@ class Hallucinator {
   std::array<Laser, MaxLasers> lasers_{};
   std::array<int, MaxLasers + 1> offset_{};
   Grid grid_{};
-  WindowPlan<scalar, Net::beams, MaxBeams> windows_{};
+  Windows windows_{};
   std::array<BeamSpan, MaxBeams> spans_{};  // grid beams of each input beam, all lasers in a row
   std::array<bool, MaxBeams> covered_{};
 };
