@@ -15,6 +15,7 @@
 #include <hallucinate/scan/scan.hpp>
 
 #include "../support/files.hpp"
+#include "../support/golden_network.hpp"
 #include "room.hpp"
 
 using namespace hallucinate;
@@ -26,15 +27,7 @@ using H = Hallucinator<DefaultSpec, 2048, 3>;
 constexpr float inf = std::numeric_limits<float>::infinity();
 constexpr float not_a_number = std::numeric_limits<float>::quiet_NaN();
 
-const Net& network() {
-  static const std::unique_ptr<Net> net = [] {
-    auto n = std::make_unique<Net>();
-    const Status s = io::load_safetensors_file(test::golden("authors_add_g2.safetensors").c_str(), *n);
-    REQUIRE_MESSAGE(s.ok(), s.message());
-    return n;
-  }();
-  return *net;
-}
+const Net& network() { return test::golden_network<DefaultSpec>(); }
 
 struct Rig {
   std::unique_ptr<H> h = std::make_unique<H>(network());

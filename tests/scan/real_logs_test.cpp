@@ -16,6 +16,7 @@
 #include <hallucinate/scan/scan.hpp>
 
 #include "../support/files.hpp"
+#include "../support/golden_network.hpp"
 
 #include "../support/counting_new.hpp"
 
@@ -52,8 +53,7 @@ TEST_CASE("the counter sees allocations (so it can fail)") {
 
 TEST_CASE("every scan of the four real logs keeps the invariants, with no allocation after set-up") {
   const std::string dir = HALLUCINATE_SCAN_LOG_DIR;
-  auto net = std::make_unique<Net>();
-  REQUIRE(io::load_safetensors_file(test::golden("authors_add_g2.safetensors").c_str(), *net).ok());
+  const Net& net = test::golden_network<DefaultSpec>();
   for (const Log& log : logs) {
     const std::string path = dir + "/" + log.file;
     std::FILE* f = std::fopen(path.c_str(), "rb");
@@ -72,7 +72,7 @@ TEST_CASE("every scan of the four real logs keeps the invariants, with no alloca
     REQUIRE(formats::flaser_geometry(log.beams, known->range_max, g).ok());
     Options o;
     o.sanitising = formats::carmen_sanitising(*known);
-    auto h = std::make_unique<H>(*net);
+    auto h = std::make_unique<H>(net);
     auto ws = std::make_unique<H::Workspace>();
     const Status configured = h->configure(g, o);
     REQUIRE_MESSAGE(configured.ok(), configured.message());
@@ -83,7 +83,7 @@ TEST_CASE("every scan of the four real logs keeps the invariants, with no alloca
     Violations v;
     SanitiseCounts counts;
     long closer = 0;
-    const float s = net->max_range();
+    const float s = net.max_range();
     const long before = allocations.load();
     while (reader->next()) {
       const formats::Flaser<361>& scan = reader->scan();

@@ -16,6 +16,7 @@
 #include <hallucinate/scan/scan.hpp>
 
 #include "../support/files.hpp"
+#include "../support/golden_network.hpp"
 #include "room.hpp"
 
 using namespace hallucinate;
@@ -27,15 +28,7 @@ using H = Hallucinator<DefaultRingSpec, 2048, 3, 2>;
 // The ring covers 360 degrees in one inference: no window plan, no window buffers to carry.
 static_assert(std::is_empty_v<H::Windows>, "a ring Hallucinator must not hold a window plan");
 
-const RingNet& ring_network() {
-  static const std::unique_ptr<RingNet> net = [] {
-    auto n = std::make_unique<RingNet>();
-    const Status s = io::load_safetensors_file(test::golden("authors_add_g2.safetensors").c_str(), *n);
-    REQUIRE_MESSAGE(s.ok(), s.message());
-    return n;
-  }();
-  return *net;
-}
+const RingNet& ring_network() { return test::golden_network<DefaultRingSpec>(); }
 
 ScanGeometry s300() {
   ScanGeometry g;
