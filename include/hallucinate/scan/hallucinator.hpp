@@ -74,7 +74,9 @@ class Hallucinator {
   static constexpr int core_count = CoreCount;
   // A window network blends overlapping windows; a ring network covers the ring in one inference and
   // carries no window plan or window buffers.
-  struct NoWindows {};
+  struct NoWindows {
+    static constexpr int count = 0;  // the ring is one pass, no window
+  };
   using Windows = std::conditional_t<ring_network, NoWindows, WindowPlan<scalar, Net::beams, MaxBeams>>;
 
   // One per thread: the network's activations and every per-scan buffer.
