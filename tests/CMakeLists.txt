@@ -27,9 +27,6 @@ function(hallucinate_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
-hallucinate_test(parity_test core/parity_test.cpp)
-# The same parity on the other kernel paths: the widest vectors this machine has (-march=native, the
-# benchmarks' flags), and the reuse kernel forced on for every layer it can take.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native HALLUCINATE_HAS_MARCH_NATIVE)
 # The -march=native copies of the parity tests; the sanitizer stage turns them off to fit its time.
@@ -37,6 +34,16 @@ option(HALLUCINATE_TEST_NATIVE_VARIANTS "Also build the parity tests with -march
 if(NOT HALLUCINATE_TEST_NATIVE_VARIANTS)
   set(HALLUCINATE_HAS_MARCH_NATIVE OFF)
 endif()
+
+# train/ first: train_parity_test is the longest compile and, under the sanitizers, the longest
+# test. Defined first, a parallel build and ctest start it first and overlap it with the rest
+# instead of ending on it alone (measured: one core idle for about 170 s at the end of the
+# sanitizer stage's build). The other areas follow below.
+include(${CMAKE_CURRENT_SOURCE_DIR}/train/tests.cmake)
+
+hallucinate_test(parity_test core/parity_test.cpp)
+# The same parity on the other kernel paths: the widest vectors this machine has (-march=native, the
+# benchmarks' flags), and the reuse kernel forced on for every layer it can take.
 if(HALLUCINATE_HAS_MARCH_NATIVE)
   hallucinate_test(parity_test_native core/parity_test.cpp)
   target_compile_options(parity_test_native PRIVATE -march=native)
@@ -69,5 +76,7 @@ include(package.cmake)
 # with hallucinate_test(); this file stays the same when an area is added.
 file(GLOB _hl_test_areas ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
 foreach(_area ${_hl_test_areas})
-  include(${_area})
+  if(NOT _area STREQUAL "${CMAKE_CURRENT_SOURCE_DIR}/train/tests.cmake")  # included above
+    include(${_area})
+  endif()
 endforeach()

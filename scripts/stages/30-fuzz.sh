@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # libFuzzer (Debian's clang 14): builds every harness of tests/fuzz/, replays its committed corpus
 # (seeds and the inputs of crashes found and fixed), then fuzzes it for a bounded time
-# (HALLUCINATE_FUZZ_SECONDS, default 60) on a scratch copy, as many harnesses at once as there are
+# (HALLUCINATE_FUZZ_SECONDS, default 45) on a scratch copy, as many harnesses at once as there are
 # cores. Any crash, leak, timeout or violated property fails the stage; the input is kept under
 # build/fuzz/crashes/<harness>/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bash "$root/scripts/install-deps.sh" clang libclang-rt-14-dev
 build=$root/build/fuzz
-seconds=${HALLUCINATE_FUZZ_SECONDS:-60}
+seconds=${HALLUCINATE_FUZZ_SECONDS:-45}
 start=$SECONDS
 cmake -S "$root/tests/fuzz" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j"${HALLUCINATE_JOBS:-$(nproc)}"

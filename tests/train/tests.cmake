@@ -11,6 +11,7 @@ add_custom_target(hallucinate_train_goldens ALL DEPENDS ${_hl_train_golden}/stam
 
 hallucinate_test(train_parity_test train/train_parity_test.cpp)
 add_dependencies(train_parity_test hallucinate_train_goldens)
+set_tests_properties(train_parity_test PROPERTIES COST 1000)  # ctest -j: start the longest first
 # The trainer's programs are built with -march=native (AVX-512 tiles here): the same parity there.
 if(HALLUCINATE_HAS_MARCH_NATIVE)
   hallucinate_test(train_parity_test_native train/train_parity_test.cpp)
