@@ -14,6 +14,7 @@
 #include <hallucinate/scan/scan.hpp>
 
 #include "../support/files.hpp"
+#include "../support/golden_network.hpp"
 #include "room.hpp"
 
 using namespace hallucinate;
@@ -32,13 +33,11 @@ struct Seam {
 };
 
 struct Scene {
-  std::unique_ptr<Net> net = std::make_unique<Net>();
+  const Net& net = test::golden_network<DefaultSpec>();
   std::vector<float> ranges = std::vector<float>(M);
   std::vector<double> reference = std::vector<double>(M);  // scaled
 
   Scene(double x, double y) {
-    const Status s = io::load_safetensors_file(test::golden("authors_add_g2.safetensors").c_str(), *net);
-    REQUIRE_MESSAGE(s.ok(), s.message());
     const test::Room room = test::Room::office();
     for (int j = 0; j < M; ++j) {
       const double d = room.cast(x, y, -pi + j * 0.5 * degrees);
@@ -53,13 +52,13 @@ struct Scene {
         const float r = ranges[std::size_t(((start + t) % M + M) % M)];
         in[std::size_t(t)] = std::isfinite(r) ? r / 30.0f : 1.0f;
       }
-      net->infer(in, out, *ws);
+      net.infer(in, out, *ws);
       reference[std::size_t(j)] = out[std::size_t(j - start)];
     }
   }
 
   Seam measure(int overlap, bool aligned = true) const {
-    auto h = std::make_unique<H>(*net);
+    auto h = std::make_unique<H>(net);
     auto ws = std::make_unique<H::Workspace>();
     Options o;
     o.ring = true;
