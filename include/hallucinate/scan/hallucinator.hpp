@@ -92,12 +92,10 @@ class Hallucinator {
 
    private:
     friend class Hallucinator;
-    struct NoSplit {};
+    struct Unused {};  // a buffer this Hallucinator's kind never needs
     typename Net::Workspace net_{};
-    std::conditional_t<CoreCount == 2, SplitWorkspace<Spec, 2>, NoSplit> split_{};  // for a SecondCore
-    struct NoWindowBuffers {};
-    using WindowBuffer = std::conditional_t<ring_network, NoWindowBuffers, typename Net::Scan>;
-    WindowBuffer window_in_{}, window_out_{};
+    std::conditional_t<CoreCount == 2, SplitWorkspace<Spec, 2>, Unused> split_{};  // for a SecondCore
+    std::conditional_t<ring_network, Unused, typename Net::Scan> window_in_{}, window_out_{};
     std::array<scalar, MaxBeams> scaled_{}, hallucinated_{}, grid_in_{}, grid_out_{};
     std::array<BeamState, MaxBeams> states_{};
     std::array<int, MaxLasers + 1> offset_{};
