@@ -63,7 +63,7 @@ TEST_CASE("mistakes are reported with file and line") {
   CHECK(error_of(std::string("[sensor\n") + split) == "r.recipe:1: section header must end with ']'");
   CHECK(error_of(std::string("[mix m]\npeople = 3..1\n") + split) == "r.recipe:2: range '3..1' for 'people' has min > max");
   CHECK(error_of(std::string("[mix m]\nlayout = room:1, castle:2\n") + split) ==
-        "r.recipe:2: bad choice 'castle' for 'layout' (allowed: corridor, open, room)");
+        "r.recipe:2: bad choice 'castle' for 'layout' (allowed: corridor, l_corridor, open, room)");
   CHECK(error_of(std::string("[mix m]\nbase = nothere\n") + split) == "r.recipe:2: unknown base mix 'nothere' (define it above)");
   CHECK(error_of(std::string("[mix m]\nsofas = 1\nsofas = 2\n") + split) == "r.recipe:3: key 'sofas' given twice in [mix m]");
   CHECK(error_of("[split train]\nscenes = 1\n") == "r.recipe:1: [split train] needs 'scenes' and 'scans_per_scene'");

@@ -54,7 +54,11 @@ struct Grid {
 
 // Marks the scan: a cell is free when its centre lies in a beam's sector closer than the beam's
 // return (every cell of the swept area, no gaps between diverging beams), occupied at each return.
-inline void rasterise(Grid& g, const ScanRays& s) {
+// With shadows_are_obstacles, every cell whose centre lies in a beam's sector at or beyond the beam's
+// return is occupied too: the robot then keeps its distance from all space the scan did not see
+// behind a surface, not only from the returns (whose dots leave gaps in the inflation where a wall is
+// seen at a grazing angle, and which say nothing of a face the laser sees edge-on).
+inline void rasterise(Grid& g, const ScanRays& s, bool shadows_are_obstacles = false) {
   for (int j = 0; j < g.height; ++j) {
     for (int i = 0; i < g.width; ++i) {
       const Vec2 c = g.centre(i, j);
@@ -66,6 +70,7 @@ inline void rasterise(Grid& g, const ScanRays& s) {
       const double reach = std::isfinite(range) && range < s.max_range ? double(range) : s.max_range;
       if (std::isnan(range)) continue;  // an invalid beam says nothing
       if (r < reach - 0.5 * g.cell) g.cells[g.at(i, j)] = Cell::free;
+      else if (shadows_are_obstacles && reach < s.max_range) g.cells[g.at(i, j)] = Cell::occupied;
     }
   }
   for (int k = 0; k < s.count; ++k) {
@@ -78,11 +83,21 @@ inline void rasterise(Grid& g, const ScanRays& s) {
 }
 
 // Every cell within `radius` of an occupied cell's centre is off limits for the robot's centre.
+// Only occupied cells with a non-occupied neighbour (of 8) are spread, which gives the same flags on
+// every cell that is not occupied itself: the occupied cell nearest to such a cell always has one (if
+// all its neighbours were occupied, the one a step towards the cell would be nearer).
 inline void inflate(Grid& g, double radius) {
   const int reach = static_cast<int>(std::ceil(radius / g.cell));
+  auto occupied = [&](int i, int j) { return g.inside(i, j) && g.cells[g.at(i, j)] == Cell::occupied; };
+  auto inner = [&](int i, int j) {
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if (!occupied(i + di, j + dj)) return false;
+    return true;
+  };
   for (int j = 0; j < g.height; ++j)
     for (int i = 0; i < g.width; ++i) {
-      if (g.cells[g.at(i, j)] != Cell::occupied) continue;
+      if (!occupied(i, j) || inner(i, j)) continue;
       for (int dj = -reach; dj <= reach; ++dj)
         for (int di = -reach; di <= reach; ++di)
           if (g.inside(i + di, j + dj) && std::hypot(di, dj) * g.cell <= radius) g.inflated[g.at(i + di, j + dj)] = 1;

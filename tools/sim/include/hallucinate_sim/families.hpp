@@ -102,6 +102,10 @@ struct TableSize {
   double leg_radius = 0.025, leg_inset = 0.05;
   bool pedestal = false;  // one central column (round top) instead of four legs
   double column_radius = 0.05;
+  // Trestle: a solid panel across each end instead of four legs, joined by a stretcher above the
+  // laser. A held-out style (docs/navigation.md): no training recipe draws it.
+  bool trestle = false;
+  double panel_thickness = 0.04, panel_inset = 0.1;  // panel_inset: from the top's end to the panel
 };
 inline TableSize random_table(Rng& r, bool pedestal) {
   TableSize t;
@@ -113,6 +117,14 @@ inline TableSize random_table(Rng& r, bool pedestal) {
   t.leg_radius = r.uniform(0.015, 0.035);
   t.leg_inset = r.uniform(0.03, 0.10);
   t.column_radius = r.uniform(0.04, 0.07);
+  return t;
+}
+// The held-out table style: sizes as random_table's four-legged tables, ends on trestle panels.
+inline TableSize random_trestle_table(Rng& r) {
+  TableSize t = random_table(r, false);
+  t.trestle = true;
+  t.panel_thickness = r.uniform(0.03, 0.06);
+  t.panel_inset = r.uniform(0.05, 0.2);
   return t;
 }
 inline Obb table_obb(Pose2D p, const TableSize& t) { return {{p.x, p.y}, p.yaw, 0.5 * t.length, 0.5 * t.width}; }
@@ -128,6 +140,12 @@ inline void add_table(Scene& s, Pose2D p, const TableSize& t, std::string varian
     return;
   }
   add_box(s, p, {0, 0}, 0.5 * t.length, 0.5 * t.width, under, t.top_height);
+  if (t.trestle) {
+    const double px = 0.5 * t.length - t.panel_inset - 0.5 * t.panel_thickness, py = 0.5 * t.width - 0.06;
+    for (double sx : {-1.0, 1.0}) add_box(s, p, {sx * px, 0}, 0.5 * t.panel_thickness, py, 0, under);
+    add_box(s, p, {0, 0}, px, 0.025, 0.45, 0.55);  // the stretcher, above any laser of 0.1-0.4 m
+    return;
+  }
   const double lx = 0.5 * t.length - t.leg_inset, ly = 0.5 * t.width - t.leg_inset;
   for (Vec2 c : {Vec2{lx, ly}, Vec2{-lx, ly}, Vec2{-lx, -ly}, Vec2{lx, -ly}}) add_post(s, p, c, t.leg_radius, 0, under);
 }
@@ -170,6 +188,9 @@ struct ChairSize {
   double leg_radius = 0.015;
   double back_height = 0.40, back_thickness = 0.04;  // back rises this far above the seat
   bool swivel = false;  // office chair: central column on a five-spoke base
+  // Cantilever (sled) chair: two front uprights of a tube frame whose runners lie below eps; the
+  // seat and back hang behind them. A held-out style (docs/navigation.md): no training recipe draws it.
+  bool cantilever = false;
 };
 inline ChairSize random_chair(Rng& r, bool swivel) {
   ChairSize c;
@@ -180,6 +201,11 @@ inline ChairSize random_chair(Rng& r, bool swivel) {
   c.leg_radius = r.uniform(0.010, 0.020);
   c.back_height = r.uniform(0.30, 0.45);
   c.back_thickness = r.uniform(0.03, 0.06);
+  return c;
+}
+inline ChairSize random_cantilever_chair(Rng& r) {
+  ChairSize c = random_chair(r, false);
+  c.cantilever = true;
   return c;
 }
 inline Obb chair_obb(Pose2D p, const ChairSize& c) {
@@ -193,6 +219,14 @@ inline void add_chair(Scene& s, Pose2D p, const ChairSize& c, std::string varian
   add_box(s, p, {0, 0}, h, h, under, c.seat_height);
   add_box(s, p, {0, -h + 0.5 * c.back_thickness}, h, 0.5 * c.back_thickness, c.seat_height,
           c.seat_height + c.back_height);
+  if (c.cantilever) {
+    const double x = h - 0.02, tube = 0.012;
+    for (double sx : {-1.0, 1.0}) {
+      add_post(s, p, {sx * x, h - 0.02}, tube, 0, under);                        // front upright
+      add_box(s, p, {sx * x, 0.05}, tube, h + 0.02, 0, 0.025);                  // runner, below eps
+    }
+    return;
+  }
   if (c.swivel) {
     add_post(s, p, {0, 0}, 0.03, 0.10, under);
     // Five spokes just above eps: the robot's wheels hit them, the laser passes over them.

@@ -169,6 +169,34 @@ inline Layout build_corridor(Scene& s, Rng& r, const MixSpec& m) {
   return lay;
 }
 
+// An L-shaped corridor, a layout held out of every training split (docs/navigation.md): leg A
+// [0,L1] x [0,C] along x, leg B [L1-C,L1] x [C,C+L2] turning left at its end, doorways in its walls
+// onto the space between it and a rectangular outer shell (side_room_depth away).
+inline Layout build_l_corridor(Scene& s, Rng& r, const MixSpec& m) {
+  Layout lay;
+  lay.kind = "l_corridor";
+  const double C = draw(r, m.corridor_width), t = draw(r, m.wall_thickness), h = draw(r, m.wall_height);
+  const double L1 = std::max(draw(r, m.corridor_length), C + 3.0), L2 = std::max(0.6 * draw(r, m.corridor_length), 3.0);
+  const double R = draw(r, m.side_room_depth), e = 0.5 * t;
+  // The corridor's wall centre lines, counter-clockwise from the start of leg A.
+  const Vec2 c[6] = {{-e, -e}, {L1 + e, -e}, {L1 + e, C + L2 + e}, {L1 - C - e, C + L2 + e}, {L1 - C - e, C + e}, {-e, C + e}};
+  for (int w = 0; w < 6; ++w) {
+    const Vec2 a = c[w], b = c[(w + 1) % 6];
+    const double len = norm(b - a);
+    const int doors = w == 2 || w == 5 ? 0 : draw(r, m.doors);  // none in the two end walls
+    build_wall(s, lay, r, m, a, b, t, h, draw_openings(r, m, len, doors), false);
+  }
+  const double x0 = -t - R, y0 = -t - R, x1 = L1 + t + R, y1 = C + L2 + t + R;
+  const Vec2 shell[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  for (int w = 0; w < 4; ++w) build_wall(s, lay, r, m, shell[w], shell[(w + 1) % 4], t, h, {}, true);
+  lay.faces = {{{0, 0}, {L1, 0}, {0, 1}},           {{L1, 0}, {L1, C + L2}, {-1, 0}},
+               {{L1, C + L2}, {L1 - C, C + L2}, {0, -1}}, {{L1 - C, C + L2}, {L1 - C, C}, {1, 0}},
+               {{L1 - C, C}, {0, C}, {0, -1}}};
+  lay.interiors = {{0, 0, L1, C}, {L1 - C, C, L1, C + L2}};
+  s.free_space = lay.interiors;
+  return lay;
+}
+
 // A large hall with few things in it: lone objects far from walls.
 inline Layout build_open(Scene& s, Rng& r, const MixSpec& m) {
   Layout lay;

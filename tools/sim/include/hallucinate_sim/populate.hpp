@@ -103,8 +103,13 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
   auto table = [&](const char* mode) {
     for (int redraw = 0; redraw < 5; ++redraw) {
       const bool pedestal = r.chance(m.pedestal_table_probability);
-      const TableSize t = random_table(r, pedestal);
-      std::string variant = std::string(pedestal ? "pedestal_" : "four_legs_") + mode;
+      TableSize t = random_table(r, pedestal);
+      if (!pedestal && m.trestle_table_probability > 0 && r.chance(m.trestle_table_probability)) {
+        t.trestle = true;
+        t.panel_thickness = r.uniform(0.03, 0.06);
+        t.panel_inset = r.uniform(0.05, 0.2);
+      }
+      std::string variant = std::string(pedestal ? "pedestal_" : t.trestle ? "trestle_" : "four_legs_") + mode;
       Pose2D placed{};
       auto make = [&](Pose2D p, bool build) {
         if (build) {
@@ -216,23 +221,26 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
   // Chairs pushed under four-legged tables: seat front under the top, back outside it.
   for (int k = draw(r, m.chairs_at_tables); k > 0 && !tables.empty(); --k) {
     const TableSpot& ts = tables[static_cast<std::size_t>(r.integer(0, static_cast<int>(tables.size()) - 1))];
-    const ChairSize c = random_chair(r, false);
+    ChairSize c = random_chair(r, false);
+    if (m.cantilever_chair_probability > 0) c.cantilever = r.chance(m.cantilever_chair_probability);
     const double side = r.chance(0.5) ? 1.0 : -1.0;
-    const double room_x = 0.5 * ts.size.length - ts.size.leg_inset - ts.size.leg_radius - 0.5 * c.seat - 0.03;
+    const double end = ts.size.trestle ? ts.size.panel_inset + ts.size.panel_thickness : ts.size.leg_inset + ts.size.leg_radius;
+    const double room_x = 0.5 * ts.size.length - end - 0.5 * c.seat - 0.03;
     if (room_x <= 0) continue;
     const double overlap = r.uniform(0.05, std::min(0.25, c.seat - c.back_thickness - 0.03));
     const Vec2 local{r.uniform(-room_x, room_x), side * (0.5 * ts.size.width - overlap + 0.5 * c.seat)};
     const Vec2 w = local_to_world(ts.pose, local);
     const Pose2D p{w.x, w.y, ts.pose.yaw + (side > 0 ? pi : 0.0)};  // facing the table
     place.at(p, [&](Pose2D q, bool build) {
-      if (build) add_chair(s, q, c, "at_table");
+      if (build) add_chair(s, q, c, c.cantilever ? "cantilever_at_table" : "at_table");
       return chair_obb(q, c);
     }, ts.box);
   }
   for (int k = draw(r, m.chairs_free); k > 0; --k) {
-    const ChairSize c = random_chair(r, r.chance(m.swivel_chair_probability));
+    ChairSize c = random_chair(r, r.chance(m.swivel_chair_probability));
+    if (!c.swivel && m.cantilever_chair_probability > 0) c.cantilever = r.chance(m.cantilever_chair_probability);
     place.free_standing(1.0, [&](Pose2D p, bool build) {
-      if (build) add_chair(s, p, c, c.swivel ? "swivel_alone" : "four_legs_alone");
+      if (build) add_chair(s, p, c, c.swivel ? "swivel_alone" : c.cantilever ? "cantilever_alone" : "four_legs_alone");
       return chair_obb(p, c);
     });
   }
@@ -258,7 +266,10 @@ inline Scene generate_scene(const MixSpec& m, std::uint64_t seed, std::string na
   Scene s;
   s.name = std::move(name);
   const std::string& kind = choose(r, m.layout);
-  const Layout lay = kind == "room" ? build_room(s, r, m) : kind == "corridor" ? build_corridor(s, r, m) : build_open(s, r, m);
+  const Layout lay = kind == "room"       ? build_room(s, r, m)
+                     : kind == "corridor"   ? build_corridor(s, r, m)
+                     : kind == "l_corridor" ? build_l_corridor(s, r, m)
+                                            : build_open(s, r, m);
   populate(s, lay, r, m);
   return s;
 }

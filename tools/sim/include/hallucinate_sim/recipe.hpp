@@ -18,7 +18,7 @@ namespace hallucinate::sim {
 
 // How one family of scenes is drawn: layout, sizes, and how many objects of each family.
 struct MixSpec {
-  Weights layout{{"room", 3}, {"corridor", 2}, {"open", 1}};
+  Weights layout{{"room", 3}, {"corridor", 2}, {"open", 1}};  // "l_corridor" is held out of training
   FloatRange room_size{3.0, 8.0};
   FloatRange ring_corridor_width{1.2, 2.5};
   FloatRange corridor_length{8.0, 25.0};
@@ -40,6 +40,9 @@ struct MixSpec {
   IntRange tables_across{0, 0};  // tables spanning a passage (corridor) from wall to wall
   IntRange tables_across_doorways{0, 0};  // tables parallel to a wall, spanning one of its doorways
   double pedestal_table_probability = 0.25;
+  // Held-out styles (docs/navigation.md): 0 in every training split; at 0 no random number is drawn.
+  double trestle_table_probability = 0.0;    // a four-legged table is built on trestle panels instead
+  double cantilever_chair_probability = 0.0; // a four-legged chair is a cantilever (sled) chair instead
   IntRange desks{0, 2};
   IntRange chairs_free{0, 2};
   IntRange chairs_at_tables{0, 4};
@@ -76,7 +79,7 @@ struct Recipe {
 namespace detail {
 
 inline void read_mix(SectionReader& r, MixSpec& m) {
-  r.weights("layout", m.layout, {"room", "corridor", "open"});
+  r.weights("layout", m.layout, {"room", "corridor", "open", "l_corridor"});
   r.range("room_size", m.room_size, 2.0, 30.0);
   r.range("ring_corridor_width", m.ring_corridor_width, 0.9, 6.0);
   r.range("corridor_length", m.corridor_length, 4.0, 60.0);
@@ -98,6 +101,8 @@ inline void read_mix(SectionReader& r, MixSpec& m) {
   r.count("tables_across", m.tables_across, 0, 10);
   r.count("tables_across_doorways", m.tables_across_doorways, 0, 10);
   r.real("pedestal_table_probability", m.pedestal_table_probability, 0, 1);
+  r.real("trestle_table_probability", m.trestle_table_probability, 0, 1);
+  r.real("cantilever_chair_probability", m.cantilever_chair_probability, 0, 1);
   r.count("desks", m.desks, 0, 10);
   r.count("chairs_free", m.chairs_free, 0, 20);
   r.count("chairs_at_tables", m.chairs_at_tables, 0, 20);

@@ -1,0 +1,189 @@
+// The navigation benchmark's instrument (tools/navbench): the fixed planner's verdicts on hand-built
+// scenes whose answers follow from their geometry, a perfect model scoring perfectly through the same
+// path every model row takes, and a model that invents obstacles everywhere being caught.
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <map>
+
+#include "evaluate.hpp"
+
+using namespace hallucinate;
+using namespace hallucinate::navbench;
+
+namespace {
+
+const sim::TruthSpec truth_spec;
+
+// A model row that answers with a scan computed from the laser scan it is given.
+class FakeModel final : public cli::Model {
+ public:
+  explicit FakeModel(std::function<void(const float* x, float* out, int n)> f) : f_(std::move(f)) {}
+  cli::ModelShape shape() const override { return {}; }
+  double max_range() const override { return 30; }
+  Status load(const unsigned char*, std::size_t) override { return Status(); }
+  Status configure(const scan::ScanGeometry& g, const scan::Options&) override {
+    n_ = g.count;
+    return Status();
+  }
+  scan::Report process(const float* x, float* out) override {
+    f_(x, out, n_);
+    return {};
+  }
+  void infer(const float*, float*) override {}
+
+ private:
+  std::function<void(const float*, float*, int)> f_;
+  int n_ = 0;
+};
+
+struct Scanned {
+  sim::Scene scene;
+  sim::LaserSpec laser = benchmark_laser(126);
+  sim::ScanPair pair;
+  std::vector<sim::Footprint> obstacles;
+};
+Scanned scan_of(sim::Scene scene, std::size_t beams = 126, std::uint64_t seed = 1) {
+  Scanned s;
+  s.scene = std::move(scene);
+  s.laser = benchmark_laser(beams);
+  sim::PairSimulator simulator(s.scene, s.laser, truth_spec);
+  sim::Rng rng(seed);
+  s.pair = simulator.simulate(*s.scene.robot, rng);
+  s.obstacles = true_obstacles(s.scene, truth_spec);
+  return s;
+}
+
+// Two rooms 6 m and 5 m wide, 5 m deep, joined by a 1.0 m doorway at y = 2.5; robot 3 m before the
+// wall, goal 2 m beyond it.
+sim::Scene two_rooms() {
+  using namespace sim::scenario_detail;
+  sim::Scene s;
+  const double t = 0.15;
+  box_room(s, 0, 0, 6 + t + 5, 5, t);
+  s.begin_object(sim::Family::wall, "inner", {6 + 0.5 * t, 1, sim::pi / 2});
+  s.add(sim::Footprint::box({6 + 0.5 * t, 0.5 * (2.0 - 0.5 * t)}, sim::pi / 2, 0.5 * (2.0 + 0.5 * t), 0.5 * t), 0, 2.6);
+  s.begin_object(sim::Family::wall, "inner", {6 + 0.5 * t, 4, sim::pi / 2});
+  s.add(sim::Footprint::box({6 + 0.5 * t, 0.5 * (3.0 + 5 + 0.5 * t)}, sim::pi / 2, 0.5 * (5 + 0.5 * t - 3.0), 0.5 * t), 0, 2.6);
+  s.robot = sim::Pose2D{3.0, 2.5, 0};
+  s.goal = sim::Vec2{6 + t + 2.0, 2.5};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("fixed verdicts: an empty corridor is free for the laser and the truth, straight ahead") {
+  sim::Scene s;
+  sim::scenario_detail::box_room(s, 0, 0, 10, 2, 0.15);
+  s.robot = sim::Pose2D{1.0, 1.0, 0};
+  s.goal = sim::Vec2{6.0, 1.0};
+  for (std::size_t beams : geometry_beams) {
+    const Scanned c = scan_of(s, beams);
+    for (const auto* ranges : {&c.pair.x, &c.pair.y}) {
+      const Verdict v = judge(c.scene, c.laser, ranges->data(), c.obstacles);
+      CHECK(v.reached);
+      CHECK_FALSE(v.collision);
+      CHECK(v.length >= 4.9);                      // cell centres: within a cell of 5 m
+      CHECK(v.length <= 5.0 + 2 * Rules::cell);    // and no detour
+    }
+  }
+}
+
+TEST_CASE("fixed verdicts: an open doorway is passable; a closed glass door is not, and the laser drives into it") {
+  const sim::Scene open = two_rooms();
+  sim::Scene glass = two_rooms();
+  sim::add_door(glass, {6 + 0.075, 2.0}, sim::pi / 2, 1.0, 0.0, sim::DoorLeaf::full_glass);
+  for (std::size_t beams : geometry_beams) {
+    const Scanned o = scan_of(open, beams);
+    const Verdict truth_open = judge(o.scene, o.laser, o.pair.y.data(), o.obstacles);
+    CHECK(truth_open.reached);
+    CHECK_FALSE(truth_open.collision);
+    const Verdict laser_open = judge(o.scene, o.laser, o.pair.x.data(), o.obstacles);
+    CHECK(laser_open.reached);
+    CHECK_FALSE(false_block(laser_open, truth_open));
+
+    const Scanned g = scan_of(glass, beams);
+    const Verdict truth_glass = judge(g.scene, g.laser, g.pair.y.data(), g.obstacles);
+    CHECK_FALSE(truth_glass.reached);
+    CHECK_FALSE(truth_glass.collision);
+    const Verdict laser_glass = judge(g.scene, g.laser, g.pair.x.data(), g.obstacles);
+    CHECK(laser_glass.reached);  // through the glass the laser does not see
+    CHECK(laser_glass.collision);
+  }
+}
+
+TEST_CASE("fixed verdicts: the paper's door blocked by a table (the demo scene)") {
+  const Scanned c = scan_of(*sim::demo_scene("table_blocking_door"));
+  const Verdict laser = judge(c.scene, c.laser, c.pair.x.data(), c.obstacles);
+  CHECK(laser.collision);  // the laser sees the legs only and plans under the top
+  const Verdict truth = judge(c.scene, c.laser, c.pair.y.data(), c.obstacles);
+  CHECK_FALSE(truth.collision);
+  CHECK_FALSE(truth.reached);  // the goal is beyond the table, unseen
+}
+
+TEST_CASE("the scenarios are drawn deterministically from their seed") {
+  const sim::ScenarioFamily& f = sim::scenario_families().front();
+  std::vector<Case> a, b, c;
+  Rejections why;
+  draw_cases(f, false, 3, 7, a, why);
+  draw_cases(f, false, 3, 7, b, why);
+  draw_cases(f, false, 3, 8, c, why);
+  REQUIRE(a.size() == 3);
+  // Byte for byte (the scans hold NaN dropouts, which compare unequal to themselves).
+  auto same = [](const std::vector<float>& p, const std::vector<float>& q) {
+    return p.size() == q.size() && std::memcmp(p.data(), q.data(), p.size() * sizeof(float)) == 0;
+  };
+  for (std::size_t k = 0; k < 3; ++k) {
+    CHECK(same(a[k].scans[0].x, b[k].scans[0].x));
+    CHECK(same(a[k].scans[1].y, b[k].scans[1].y));
+    CHECK(a[k].scene.robot->x == b[k].scene.robot->x);
+  }
+  CHECK_FALSE(same(a[0].scans[0].x, c[0].scans[0].x));
+}
+
+TEST_CASE("a perfect model scores perfectly, the raw laser does not, a phantom model is caught") {
+  CaseCounts counts{4, 4, 3, 3};
+  Rejections why;
+  const std::vector<Case> cases = make_cases(counts, 2026, why);
+  REQUIRE(cases.size() > 40);
+  // The perfect model answers the truth of the scan it is given, through the same Model interface,
+  // configure() and process() calls as every weights file.
+  std::map<const float*, const std::vector<float>*> truth_of;
+  for (const Case& c : cases)
+    for (const Scan& s : c.scans) truth_of[s.x.data()] = &s.y;
+  std::vector<Row> rows;
+  rows.push_back({"raw laser", Row::Kind::laser, nullptr});
+  rows.push_back({"perfect", Row::Kind::model, std::make_unique<FakeModel>([&](const float* x, float* out, int n) {
+                    const std::vector<float>& y = *truth_of.at(x);
+                    std::copy(y.begin(), y.begin() + n, out);
+                  })});
+  // Invents an obstacle 0.6 m ahead on every beam.
+  rows.push_back({"phantom", Row::Kind::model, std::make_unique<FakeModel>([](const float* x, float* out, int n) {
+                    for (int i = 0; i < n; ++i) out[i] = std::isnan(x[i]) ? x[i] : std::min(x[i], 0.6f);
+                  })});
+  Results results;
+  REQUIRE(evaluate(rows, cases, results));
+  for (std::size_t g = 0; g < geometries; ++g) {
+    Tally laser, perfect, phantom;
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      laser.add(results[0][g][k]);
+      perfect.add(results[1][g][k]);
+      phantom.add(results[2][g][k]);
+    }
+    CAPTURE(g);
+    // The scenarios can tell: the laser hits hidden obstacles and there are beams to judge.
+    CHECK(laser.blocked_collisions > laser.blocked / 2);
+    CHECK(laser.beams.hidden > 0);
+    CHECK(laser.beams.missed == laser.beams.hidden);
+    CHECK(laser.beams.phantoms == 0);
+    CHECK(perfect.reachable > 0);
+    CHECK(perfect.blocked_collisions == 0);
+    CHECK(perfect.free_collisions == 0);
+    CHECK(perfect.false_blocks == 0);
+    CHECK(perfect.beams.missed == 0);
+    CHECK(perfect.beams.phantoms == 0);
+    CHECK(perfect.beams.squared_log_error == 0);
+    CHECK(phantom.false_blocks == phantom.reachable);
+    CHECK(phantom.beams.phantoms > phantom.beams.right / 2);
+  }
+}

@@ -1,0 +1,288 @@
+// hallucinate-navbench: does the robot hit what the laser misses, and is it blocked by what is not
+// there? Draws the navigation scenarios, plans on each row's output with the fixed planner and
+// prints the collision and false-block rates, the near misses and near phantoms, and the RMSLE of
+// every row, per scan geometry and for the seen and the held-out styles (docs/navigation.md).
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <hallucinate_sim/npy_writer.hpp>
+#include <hallucinate_sim/output_files.hpp>
+
+#include "evaluate.hpp"
+#include "weights.hpp"
+
+using namespace hallucinate;
+using namespace hallucinate::navbench;
+
+namespace {
+
+const char* usage =
+    "usage: hallucinate-navbench [--weights FILE [--name NAME]]... [--no-default-models] [--seed N]\n"
+    "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
+    "Rows: the raw laser, the ground truth, the shipped model and the paper's configuration\n"
+    "(weights/paper_config0.safetensors), then every --weights FILE (named NAME or by the file).\n"
+    "--per-family N draws N scenarios of every family and style (default: 40 / 64 seen blocked / free,\n"
+    "30 / 50 held out). --markdown FILE also writes the tables there; --scenarios DIR writes the scenarios\n"
+    "(scans, robot poses, goals, true footprints) into DIR; --draw DIR draws the first scenario of every\n"
+    "family and style, planned on the raw laser and on the first model's output, as DIR/FAMILY_BEAMS.svg.\n";
+
+std::string pct(int num, int den) {
+  if (den == 0) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f %%", 100.0 * num / den);
+  return b;
+}
+std::string frac(long long num, long long den) {
+  if (den == 0) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", double(num) / double(den));
+  return b;
+}
+std::string rmsle(const BeamTally& t) {
+  if (t.beams == 0) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4f", std::sqrt(t.squared_log_error / double(t.beams)));
+  return b;
+}
+
+Tally sum(const std::vector<Tally>& per_case, const std::vector<Case>& cases, bool held_out, const sim::ScenarioFamily* family) {
+  Tally t;
+  for (std::size_t k = 0; k < cases.size(); ++k)
+    if (cases[k].held_out == held_out && (family == nullptr || cases[k].family == family)) t.add(per_case[k]);
+  return t;
+}
+
+std::string tables(const std::vector<Row>& rows, const std::vector<Case>& cases, const Results& results) {
+  std::ostringstream o;
+  for (std::size_t g = 0; g < geometries; ++g) {
+    for (bool held_out : {false, true}) {
+      const Tally all = sum(results[0][g], cases, held_out, nullptr);
+      if (all.scenarios == 0) continue;
+      o << "#### " << (g == 0 ? "126-beam window (0.5 deg, 63 deg ahead)" : "S300, 541 beams (270 deg) through the scan front end")
+        << ", " << (held_out ? "held-out styles" : "seen styles") << ": " << all.blocked << " blocked, " << all.free
+        << " free scenarios\n\n"
+        << "| row | collisions, blocked | collisions, free | false blocks | near miss | near phantom | RMSLE |\n"
+        << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        const Tally t = sum(results[r][g], cases, held_out, nullptr);
+        o << "| " << rows[r].name << " | " << pct(t.blocked_collisions, t.blocked) << " | " << pct(t.free_collisions, t.free)
+          << " | " << pct(t.false_blocks, t.reachable) << " | " << frac(t.beams.missed, t.beams.hidden) << " | "
+          << frac(t.beams.phantoms, t.beams.right) << " | " << rmsle(t.beams) << " |\n";
+      }
+      o << "\n";
+    }
+  }
+  // Per family: collisions (C) and false blocks (F) of the scenarios, near misses (m) and near phantoms (p).
+  for (std::size_t g = 0; g < geometries; ++g) {
+    o << "#### Per family, " << (g == 0 ? "126-beam window" : "S300, 541 beams")
+      << ": C collisions, F false blocks (of the goals the truth reaches), m near miss, p near phantom\n\n| family | n |";
+    for (const Row& r : rows) o << " " << r.name << " |";
+    o << "\n| --- | ---: |";
+    for (std::size_t r = 0; r < rows.size(); ++r) o << " --- |";
+    o << "\n";
+    for (bool held_out : {false, true}) {
+      for (const sim::ScenarioFamily& f : sim::scenario_families()) {
+        const Tally n = sum(results[0][g], cases, held_out, &f);
+        if (n.scenarios == 0) continue;
+        o << "| " << f.name << (held_out ? " (held out)" : "") << (f.blocked ? ", blocked" : ", free") << " | " << n.scenarios << " |";
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+          const Tally t = sum(results[r][g], cases, held_out, &f);
+          o << " C " << pct(t.blocked_collisions + t.free_collisions, t.scenarios) << " F " << pct(t.false_blocks, t.reachable)
+            << " m " << frac(t.beams.missed, t.beams.hidden) << " p " << frac(t.beams.phantoms, t.beams.right) << " |";
+        }
+        o << "\n";
+      }
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+// The first scenario of every family and style in both geometries: the plan on the raw laser beside
+// the plan on the first model row's output (the planner figure's two panels).
+void draw(const std::string& dir, std::vector<Row>& rows, const std::vector<Case>& cases) {
+  Row* model = nullptr;
+  for (Row& r : rows) model = model ? model : r.kind == Row::Kind::model ? &r : nullptr;
+  sim::OutputFiles files(dir);
+  std::vector<float> out;
+  for (std::size_t g = 0; g < geometries; ++g) {
+    if (model) {
+      scan::Options options;
+      options.sanitising = scan::Sanitising::authors_training();
+      if (const Status s = model->model->configure(geometry_of(cases.front().scans[g].laser), options); !s)
+        throw std::runtime_error(s.message());
+    }
+    std::map<std::string, bool> drawn;
+    for (const Case& c : cases) {
+      const std::string name = std::string(c.family->name) + (c.held_out ? "_held_out" : "") + "_" + std::to_string(geometry_beams[g]);
+      if (drawn[name]) continue;
+      drawn[name] = true;
+      planner::Figure fig;
+      fig.scene = c.scene;
+      fig.laser = c.scans[g].laser;
+      fig.raw = c.scans[g].x;
+      Row& second = model ? *model : rows[1];
+      run_case(second, c, g, out);
+      fig.hallucinated = out;
+      fig.from_raw = plan_scan(c.scene, fig.laser, fig.raw.data());
+      fig.from_hallucinated = plan_scan(c.scene, fig.laser, fig.hallucinated.data());
+      auto f = files.open(name + ".svg");
+      f << planner::figure_svg(fig, second.name);
+      sim::OutputFiles::close(f, name + ".svg");
+    }
+  }
+  files.commit();
+}
+
+void write_scenarios(const std::string& dir, const std::vector<Case>& cases) {
+  sim::OutputFiles files(dir);
+  {
+    auto out = files.open("scenarios.txt");
+    out << "# index family blocked held_out seed robot_x robot_y robot_yaw goal_x goal_y truth_reached_126 truth_reached_541\n";
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      const Case& c = cases[k];
+      char b[320];
+      std::snprintf(b, sizeof b, "%zu %s %d %d %llu %.4f %.4f %.5f %.4f %.4f %d %d\n", k, c.family->name, c.family->blocked,
+                    c.held_out, static_cast<unsigned long long>(c.seed), c.scene.robot->x, c.scene.robot->y,
+                    c.scene.robot->yaw, c.scene.goal->x, c.scene.goal->y, c.truth[0].reached, c.truth[1].reached);
+      out << b;
+    }
+    sim::OutputFiles::close(out, "scenarios.txt");
+  }
+  {
+    auto out = files.open("footprints.txt");
+    out << "# index circle cx cy r | index polygon x1 y1 x2 y2 ...: the true obstacles (parts in [eps, robot height])\n";
+    for (std::size_t k = 0; k < cases.size(); ++k)
+      for (const sim::Footprint& f : cases[k].obstacles) {
+        out << k;
+        if (f.kind == sim::Footprint::Kind::circle) {
+          out << " circle " << f.centre.x << " " << f.centre.y << " " << f.radius;
+        } else {
+          out << " polygon";
+          for (std::size_t v = 0; v < f.vertex_count; ++v) out << " " << f.vertices[v].x << " " << f.vertices[v].y;
+        }
+        out << "\n";
+      }
+    sim::OutputFiles::close(out, "footprints.txt");
+  }
+  for (std::size_t g = 0; g < geometries; ++g) {
+    for (const char* axis : {"x", "y"}) {
+      std::vector<float> all;
+      for (const Case& c : cases) {
+        const auto& v = axis[0] == 'x' ? c.scans[g].x : c.scans[g].y;
+        all.insert(all.end(), v.begin(), v.end());
+      }
+      const std::string name = "scans" + std::to_string(geometry_beams[g]) + "_" + axis + ".npy";
+      auto out = files.open(name);
+      sim::write_npy(out, "<f4", all, cases.size(), geometry_beams[g]);
+      sim::OutputFiles::close(out, name);
+    }
+  }
+  files.commit();
+}
+
+int run(int argc, char** argv) {
+  std::vector<std::pair<std::string, std::string>> models;  // name, file
+  bool defaults = true;
+  std::uint64_t seed = 2026;
+  int per_family = 0;
+  std::string markdown, scenarios, drawings;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* what) -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs " + what);
+      return argv[++i];
+    };
+    auto number = [&](const char* what, long long lo, long long hi) {
+      const std::string v = value(what);
+      char* end = nullptr;
+      const long long n = std::strtoll(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < lo || n > hi)
+        throw std::runtime_error(a + " '" + v + "' is not a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      return n;
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(usage, stdout);
+      return 0;
+    } else if (a == "--weights") {
+      const std::string f = value("a weights file");
+      models.push_back({f.substr(f.find_last_of('/') + 1), f});
+    } else if (a == "--name") {
+      if (models.empty() || i + 1 >= argc) throw std::runtime_error("--name NAME follows the --weights FILE it names");
+      models.back().first = value("a name");
+    } else if (a == "--no-default-models") {
+      defaults = false;
+    } else if (a == "--seed") {
+      seed = static_cast<std::uint64_t>(number("a seed", 0, 9007199254740991LL));
+    } else if (a == "--per-family") {
+      per_family = static_cast<int>(number("a count", 1, 100000));
+    } else if (a == "--markdown") {
+      markdown = value("a file");
+    } else if (a == "--scenarios") {
+      scenarios = value("a folder");
+    } else if (a == "--draw") {
+      drawings = value("a folder");
+    } else {
+      throw std::runtime_error("unknown argument '" + a + "' (see --help)");
+    }
+  }
+  std::vector<Row> rows;
+  rows.push_back({"raw laser", Row::Kind::laser, nullptr});
+  rows.push_back({"ground truth", Row::Kind::truth, nullptr});
+  std::vector<std::pair<std::string, std::string>> all = models;
+  if (defaults) {
+    all.insert(all.begin(), {"paper's configuration", HALLUCINATE_PAPER_WEIGHTS});
+    all.insert(all.begin(), {"shipped model", cli::default_weights_path(argv[0])});
+  }
+  for (const auto& [name, file] : all) {
+    std::string error;
+    auto model = cli::load_model(file, {}, error);
+    if (!model) throw std::runtime_error(error);
+    rows.push_back({name, Row::Kind::model, std::move(model)});
+  }
+
+  CaseCounts counts;
+  if (per_family > 0) counts = {per_family, per_family, per_family, per_family};
+  const auto t0 = std::chrono::steady_clock::now();
+  Rejections why;
+  const std::vector<Case> cases = make_cases(counts, seed, why);
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!scenarios.empty()) write_scenarios(scenarios, cases);
+  Results results;
+  if (const Status s = evaluate(rows, cases, results); !s) throw std::runtime_error(s.message());
+  if (!drawings.empty()) draw(drawings, rows, cases);
+  const auto t2 = std::chrono::steady_clock::now();
+
+  std::ostringstream head;
+  head << "hallucinate-navbench: " << cases.size() << " scenarios (seed " << seed << ") drawn in "
+       << std::chrono::duration<double>(t1 - t0).count() << " s; " << why.total() << " draws redrawn (" << why.no_fit
+       << " did not fit, " << why.pose_too_close << " robot or goal too close, " << why.not_blocked << " not blocked, "
+       << why.path_not_free << " path not free, " << why.truth_collides << " truth collides, " << why.truth_unreached
+       << " truth unreached); " << rows.size() << " rows evaluated in " << std::chrono::duration<double>(t2 - t1).count()
+       << " s\n\n";
+  const std::string text = tables(rows, cases, results);
+  std::fputs(head.str().c_str(), stdout);
+  std::fputs(text.c_str(), stdout);
+  if (!markdown.empty()) {
+    std::ofstream f(markdown);
+    if (!(f << text)) throw std::runtime_error("cannot write '" + markdown + "'");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hallucinate-navbench: %s\n", e.what());
+    return 1;
+  }
+}
