@@ -13,6 +13,8 @@ hallucinate_compile_fail(skip_shapes skip_shapes.cpp
   "skip_shapes_must_match<4, 22, 64, 2, 18, 64>")
 hallucinate_compile_fail(padding_list_length padding_list_length.cpp
   "EncPad needs one padding per encoder layer")
+hallucinate_compile_fail(padding_order padding_order.cpp
+  "the padding lists must be EncoderPaddings<...>, DecoderPaddings<...>, OutputPaddings<...>, in that order")
 hallucinate_compile_fail(scan_length scan_length.cpp
   "scan_length_must_equal_network_beams<128, 126>")
 hallucinate_compile_fail(output_padding output_padding.cpp

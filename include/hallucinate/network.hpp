@@ -11,8 +11,7 @@
 
 #include "gamma.hpp"
 #include "layers/activation.hpp"
-#include "layers/conv1d.hpp"
-#include "layers/conv_transpose1d.hpp"
+#include "layers/conv_layer.hpp"
 #include "layers/guard.hpp"
 #include "scan_traits.hpp"
 #include "spec.hpp"
@@ -20,22 +19,19 @@
 namespace hallucinate {
 
 namespace detail {
+// Layer l's type, built from its row of the layer table.
 template <class S, int l>
 struct layer_of {
-  using T = typename S::scalar;
-  using type = std::conditional_t<
-      (l < S::depth),
-      Conv1dLayer<T, S::in_channels(l), S::out_channels(l), S::kernel, S::stride, S::padding(l), S::length_in(l),
-                  S::length_out(l)>,
-      ConvTranspose1dLayer<T, S::in_channels(l), S::out_channels(l), S::kernel, S::stride, S::padding(l),
-                           S::output_padding(l), S::length_in(l), S::length_out(l)>>;
+  static constexpr LayerDescription d = S::layer(l);
+  using type = ConvLayer<d.kind, typename S::scalar, d.in_channels, d.out_channels, d.kernel, d.stride, d.padding,
+                         d.length_in, d.length_out>;
 };
-// Activation l is the input of layer l (activation 0 is the scan itself), sized for its reader.
+// Activation l is the input of layer l (activation 0 is the scan itself), with the margin rows its
+// reader reads outside the beams.
 template <class S, int l>
 struct activation_of {
-  using reader = typename layer_of<S, l>::type;
-  using type = Activation<typename S::scalar, reader::length_in, reader::in_channels, reader::margin_left,
-                          reader::margin_right>;
+  static constexpr LayerDescription d = S::layer(l);
+  using type = Activation<typename S::scalar, d.length_in, d.in_channels, d.margins.left, d.margins.right>;
 };
 template <class S, class Seq>
 struct tuples;
@@ -147,13 +143,14 @@ class Network {
   void run_layer(Workspace& ws) const noexcept {
     const auto& layer = std::get<l>(layers_);
     const scalar* x = std::get<l>(ws.activations_).row(0);
-    if constexpr (l == S::layers - 1) {
-      static_assert(layer_type<l>::out_channels == 1, "hallucinate: the last layer must have one channel");
+    constexpr LayerDescription d = S::layer(l);
+    if constexpr (d.last) {
+      static_assert(d.out_channels == 1, "hallucinate: the last layer must have one channel");
       convolve<false, false>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
     } else {
       scalar* y = std::get<l + 1>(ws.activations_).row(0);
-      if constexpr (S::skip_source(l) >= 0) {
-        convolve<true, true>(layer, x, y, std::get<S::skip_source(l) + 1>(ws.activations_).row(0));
+      if constexpr (d.skip_source >= 0) {
+        convolve<true, true>(layer, x, y, std::get<d.skip_source + 1>(ws.activations_).row(0));
       } else {
         convolve<true, false>(layer, x, y, static_cast<const scalar*>(nullptr));
       }

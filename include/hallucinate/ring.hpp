@@ -21,33 +21,13 @@ struct ring_beams_must_be_a_multiple_of_the_total_stride {
 };
 }  // namespace spec_check
 
+// The same spec over a circle: the boundary is circular, so the layer table's lengths are the ring's
+// (each encoder layer divides the circle by the stride, each decoder layer multiplies it back).
 template <class Base, int Beams>
-struct Ring : Base {
+struct Ring : Base::template with_boundary<Beams, Boundary::circular> {
+  static_assert(!Base::ring, "hallucinate: Ring's Base is a window spec, not a ring");
   using base = Base;
-  static constexpr int beams = Beams;
-  static constexpr int trained_beams = Base::trained_beams;  // weights files still state the window N
-  static constexpr bool ring = true;
-
-  static constexpr int total_stride() {
-    int s = 1;
-    for (int l = 0; l < Base::depth; ++l) s *= Base::stride;
-    return s;
-  }
-  static_assert(spec_check::ring_beams_must_be_a_multiple_of_the_total_stride<Beams, total_stride()>::ok, "");
-
-  // Each encoder layer halves the circle (for stride 2), each decoder layer doubles it back.
-  static constexpr int length_in(int l) { return l == 0 ? Beams : length_out(l - 1); }
-  static constexpr int length_out(int l) {
-    return l < Base::depth ? length_in(l) / Base::stride : length_in(l) * Base::stride;
-  }
-  static constexpr long long multiply_adds() {
-    long long total = 0;
-    for (int l = 0; l < Base::layers; ++l) {
-      const long long positions = l < Base::depth ? length_out(l) : length_in(l);
-      total += positions * Base::in_channels(l) * Base::out_channels(l) * Base::kernel;
-    }
-    return total;
-  }
+  static_assert(spec_check::ring_beams_must_be_a_multiple_of_the_total_stride<Beams, Base::total_stride()>::ok, "");
 };
 
 // The ring of 720 beams at 0.5 deg (three lasers merged into 360 degrees) for the shipped model.

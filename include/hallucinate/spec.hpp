@@ -5,21 +5,36 @@
 #include <cstddef>
 #include <ratio>
 #include <type_traits>
+#include <utility>
+
+#include "layers/geometry.hpp"
 
 namespace hallucinate {
 
 enum class Skip { none, add };  // "add": encoder outputs are added to the mirrored decoder outputs
 
+// A spec's per-layer lists. Each list names what it holds, so the three padding lists cannot be
+// swapped: Spec<N, Channels<...>, EncoderPaddings<...>, DecoderPaddings<...>, OutputPaddings<...>, ...>.
+namespace list_kind {
+struct channels {};
+struct encoder_paddings {};
+struct decoder_paddings {};
+struct output_paddings {};
+}  // namespace list_kind
+template <class Kind, int... V>
+struct LayerList {
+  using kind = Kind;
+  static constexpr int size = static_cast<int>(sizeof...(V));
+  static constexpr std::array<int, sizeof...(V)> values{{V...}};
+};
 template <int... C>
-struct Channels {
-  static constexpr int size = static_cast<int>(sizeof...(C));
-  static constexpr std::array<int, sizeof...(C)> values{{C...}};
-};
+using Channels = LayerList<list_kind::channels, C...>;         // encoder output channels per layer
 template <int... P>
-struct Paddings {
-  static constexpr int size = static_cast<int>(sizeof...(P));
-  static constexpr std::array<int, sizeof...(P)> values{{P...}};
-};
+using EncoderPaddings = LayerList<list_kind::encoder_paddings, P...>;  // Conv1d padding
+template <int... P>
+using DecoderPaddings = LayerList<list_kind::decoder_paddings, P...>;  // ConvTranspose1d padding
+template <int... P>
+using OutputPaddings = LayerList<list_kind::output_paddings, P...>;    // ConvTranspose1d output_padding
 
 // Each check below is a struct whose template arguments carry the numbers, so a failing spec prints
 // e.g. "decoder_output_length_must_equal_beams<7, 128, 126>": layer 7 gives 128 beams, 126 expected.
@@ -72,6 +87,36 @@ struct channels_must_be_positive {
 };
 }  // namespace spec_check
 
+// One row of a spec's layer table: everything about layer l that the network, the split planner,
+// the loader and the trainer need, derived once from the spec's lists (Spec::layer(l)).
+struct LayerDescription {
+  int index = 0;
+  LayerKind kind = LayerKind::conv1d;
+  int in_channels = 0, out_channels = 0, kernel = 0, stride = 0, padding = 0, output_padding = 0;
+  int length_in = 0, length_out = 0;
+  Margins margins;       // input rows read outside [0, length_in)
+  int skip_source = -1;  // the encoder layer whose output is added to this layer's output, or -1
+  bool last = false;     // the output layer: one channel, no ReLU, then the head
+
+  constexpr bool transposed() const noexcept { return kind == LayerKind::conv_transpose1d; }
+  constexpr long long weights() const noexcept { return static_cast<long long>(in_channels) * out_channels * kernel; }
+  // Multiply-adds of one pass (a ConvTranspose1d counted per input position and tap).
+  constexpr long long multiply_adds() const noexcept {
+    return static_cast<long long>(transposed() ? length_in : length_out) * weights();
+  }
+  // PyTorch's names: convs.<index>.{weight,bias}, bns.<index>.{weight,bias,running_mean,running_var}.
+  // The weight's shape: Conv1d [out, in, k], ConvTranspose1d [in, out, k]; every other tensor is [out].
+  constexpr int torch_weight_shape(int d) const noexcept {
+    return d == 2 ? kernel : ((d == 0) == transposed() ? in_channels : out_channels);
+  }
+  // Where PyTorch's weight element (o, i, k) is in its tensor.
+  constexpr std::size_t torch_index(int o, int i, int k) const noexcept {
+    using z = std::size_t;
+    return transposed() ? (z(i) * z(out_channels) + z(o)) * z(kernel) + z(k)
+                        : (z(o) * z(in_channels) + z(i)) * z(kernel) + z(k);
+  }
+};
+
 // Spec: the whole network shape.
 //   Beams     N, the input and output length (126 in the authors' code, 128 in the paper's text)
 //   Ch        encoder output channels, layer by layer (the decoder mirrors them back to 1)
@@ -79,20 +124,36 @@ struct channels_must_be_positive {
 //   DecPad    ConvTranspose1d padding per decoder layer
 //   OutPad    ConvTranspose1d output_padding per decoder layer
 //   Gamma     std::ratio exponent of the head, y' = clamp(v, 0, 1)^gamma
+//   Boundary_ zero padding (a window), or circular (a ring of Beams beams, ring.hpp)
+//   TrainedBeams  the N a weights file's metadata must state: the window N a ring's weights come from
 template <int Beams, class Ch, class EncPad, class DecPad, class OutPad, int Kernel, int Stride,
-          Skip SkipMode, class Gamma, class Scalar_>
+          Skip SkipMode, class Gamma, class Scalar_, Boundary Boundary_ = Boundary::zero_padding,
+          int TrainedBeams = Beams>
 struct Spec {
   using scalar = Scalar_;
   using gamma = std::ratio<Gamma::num, Gamma::den>;
   static constexpr int beams = Beams;
-  static constexpr int trained_beams = Beams;  // the N a weights file's metadata must state
-  static constexpr bool ring = false;          // ring.hpp: circular convolutions round a 360 degree scan
+  static constexpr int trained_beams = TrainedBeams;
+  static constexpr Boundary boundary = Boundary_;
+  static constexpr bool ring = Boundary_ == Boundary::circular;
   static constexpr int kernel = Kernel;
   static constexpr int stride = Stride;
   static constexpr Skip skip = SkipMode;
   static constexpr int depth = Ch::size;    // encoder layers (= decoder layers)
   static constexpr int layers = 2 * depth;  // layer l < depth: Conv1d, else ConvTranspose1d
 
+  // The same layers and weights over another beam count and boundary (ring.hpp).
+  template <int OtherBeams, Boundary OtherBoundary>
+  using with_boundary = Spec<OtherBeams, Ch, EncPad, DecPad, OutPad, Kernel, Stride, SkipMode, Gamma, Scalar_,
+                             OtherBoundary, TrainedBeams>;
+
+  static_assert(std::is_same<typename Ch::kind, list_kind::channels>::value,
+                "hallucinate spec: the second argument must be Channels<...>");
+  static_assert(std::is_same<typename EncPad::kind, list_kind::encoder_paddings>::value &&
+                    std::is_same<typename DecPad::kind, list_kind::decoder_paddings>::value &&
+                    std::is_same<typename OutPad::kind, list_kind::output_paddings>::value,
+                "hallucinate spec: the padding lists must be EncoderPaddings<...>, DecoderPaddings<...>, "
+                "OutputPaddings<...>, in that order");
   static_assert(std::is_floating_point<Scalar_>::value, "hallucinate spec: Scalar must be float or double");
   static_assert(depth >= 1, "hallucinate spec: the channel list is empty");
   static_assert(EncPad::size == depth, "hallucinate spec: EncPad needs one padding per encoder layer");
@@ -102,6 +163,7 @@ struct Spec {
   static_assert(Gamma::num > 0, "hallucinate spec: gamma must be positive");
   static_assert(Beams >= 1, "hallucinate spec: N must be positive");
 
+  // The spec's lists, layer by layer.
   static constexpr int in_channels(int l) {
     return l == 0 ? 1 : (l <= depth ? Ch::values[static_cast<std::size_t>(l - 1)]
                                     : Ch::values[static_cast<std::size_t>(layers - l - 1)]);
@@ -117,37 +179,67 @@ struct Spec {
   static constexpr int output_padding(int l) {
     return l < depth ? 0 : OutPad::values[static_cast<std::size_t>(l - depth)];
   }
-  // PyTorch's length formulas for Conv1d and ConvTranspose1d.
-  static constexpr int length_in(int l) { return l == 0 ? Beams : length_out(l - 1); }
-  static constexpr int length_out(int l) {
-    return l < depth
-               ? floor_div(length_in(l) + 2 * padding(l) - Kernel, Stride) + 1
-               : (length_in(l) - 1) * Stride - 2 * padding(l) + (Kernel - 1) + output_padding(l) + 1;
-  }
   // The encoder layer whose output a decoder layer's output is added to, or -1.
   static constexpr int skip_source(int l) {
     return (SkipMode == Skip::add && l >= depth && l < layers - 1) ? layers - 2 - l : -1;
   }
 
-  static constexpr int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+  // The layer table: every layer's description, lengths chained from N.
+  static constexpr std::array<LayerDescription, static_cast<std::size_t>(layers)> layer_table() {
+    std::array<LayerDescription, static_cast<std::size_t>(layers)> table{};
+    int length = Beams;
+    for (int l = 0; l < layers; ++l) {
+      LayerDescription d;
+      d.index = l;
+      d.kind = l < depth ? LayerKind::conv1d : LayerKind::conv_transpose1d;
+      d.in_channels = in_channels(l);
+      d.out_channels = out_channels(l);
+      d.kernel = Kernel;
+      d.stride = Stride;
+      d.padding = padding(l);
+      d.output_padding = output_padding(l);
+      d.length_in = length;
+      d.length_out = layer_length_out(d.kind, Boundary_, length, Kernel, Stride, d.padding, d.output_padding);
+      d.margins = layer_margins(d.kind, Kernel, Stride, d.padding, d.length_in, d.length_out);
+      d.skip_source = skip_source(l);
+      d.last = l == layers - 1;
+      table[static_cast<std::size_t>(l)] = d;
+      length = d.length_out;
+    }
+    return table;
+  }
+  static constexpr LayerDescription layer(int l) { return layer_table()[static_cast<std::size_t>(l)]; }
+  static constexpr int length_in(int l) { return layer(l).length_in; }
+  static constexpr int length_out(int l) { return layer(l).length_out; }
 
-  // Multiply-adds of one forward pass (ConvTranspose counted per input position and tap).
+  // The product of the encoder strides: the lattice a window's start or a ring's beam count keeps to.
+  static constexpr int total_stride() {
+    int s = 1;
+    for (int l = 0; l < depth; ++l) s *= Stride;
+    return s;
+  }
+  // Multiply-adds of one forward pass.
   static constexpr long long multiply_adds() {
     long long total = 0;
-    for (int l = 0; l < layers; ++l) {
-      const long long positions = l < depth ? length_out(l) : length_in(l);
-      total += positions * in_channels(l) * out_channels(l) * Kernel;
-    }
+    for (const LayerDescription& d : layer_table()) total += d.multiply_adds();
     return total;
   }
   static constexpr long long parameters() {
     long long total = 0;
-    for (int l = 0; l < layers; ++l) {
-      total += static_cast<long long>(in_channels(l)) * out_channels(l) * Kernel + out_channels(l);
-    }
+    for (const LayerDescription& d : layer_table()) total += d.weights() + d.out_channels;
     return total;
   }
 };
+
+// Calls f(std::integral_constant<int, l>{}) for every layer l = 0 .. S::layers - 1, in order.
+template <class S, class F, int... l>
+constexpr void for_each_layer(F&& f, std::integer_sequence<int, l...>) {
+  (f(std::integral_constant<int, l>{}), ...);
+}
+template <class S, class F>
+constexpr void for_each_layer(F&& f) {
+  for_each_layer<S>(f, std::make_integer_sequence<int, S::layers>{});
+}
 
 namespace detail {
 template <class S, int l>
@@ -187,12 +279,12 @@ using DefaultChannels = Channels<16, 32, 64, 128>;
 
 // The authors' published code: N = 126, first and last padding 3, the others 2.
 template <Skip SkipMode = Skip::add, class Gamma = std::ratio<2>, class Scalar = float>
-using AuthorsSpec = Spec<126, DefaultChannels, Paddings<3, 2, 2, 2>, Paddings<2, 2, 2, 3>,
-                         Paddings<1, 1, 1, 1>, 5, 2, SkipMode, Gamma, Scalar>;
+using AuthorsSpec = Spec<126, DefaultChannels, EncoderPaddings<3, 2, 2, 2>, DecoderPaddings<2, 2, 2, 3>,
+                         OutputPaddings<1, 1, 1, 1>, 5, 2, SkipMode, Gamma, Scalar>;
 // The paper's text: N = 128, padding 2 everywhere.
 template <Skip SkipMode = Skip::add, class Gamma = std::ratio<2>, class Scalar = float>
-using PaperSpec = Spec<128, DefaultChannels, Paddings<2, 2, 2, 2>, Paddings<2, 2, 2, 2>,
-                       Paddings<1, 1, 1, 1>, 5, 2, SkipMode, Gamma, Scalar>;
+using PaperSpec = Spec<128, DefaultChannels, EncoderPaddings<2, 2, 2, 2>, DecoderPaddings<2, 2, 2, 2>,
+                       OutputPaddings<1, 1, 1, 1>, 5, 2, SkipMode, Gamma, Scalar>;
 // Table I, configuration 0 (skip connections, gamma 2): the shipped model's shape.
 using DefaultSpec = AuthorsSpec<>;
 

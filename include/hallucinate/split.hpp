@@ -3,9 +3,8 @@
 // rows its later layers read (in a ring, round the seam), instead of fetching them from another core.
 // Each part is the same network in its own frame of rows: the layers are convolutions over just the
 // rows it needs, with the padding shifted to where its rows begin, so every output beam is computed
-// by the same arithmetic as in Network::infer and the bits are the same. Halo rows cost about 12%
-// more work per part for the 720-beam ring; a core-to-core handover between layers cost more (eight
-// of them took 1.3 us each on the 2-core machine this was measured on, bench/README.md).
+// by the same arithmetic as in Network::infer and the bits are the same. The halo rows are extra work,
+// but less than a core-to-core handover between layers costs (measured in bench/README.md).
 #pragma once
 
 #include <array>
@@ -19,16 +18,14 @@ namespace hallucinate {
 
 namespace detail {
 
-struct Rows {
+struct RowRange {
   int lo = 0, hi = -1;  // [lo, hi]; a ring's rows may run past either end and wrap round
 };
 
-constexpr int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-
 // The input rows a layer (in the whole network's frame) reads to compute output rows `out`.
 template <class L>
-constexpr Rows rows_read(Rows out) {
-  Rows in{INT_MAX, INT_MIN};
+constexpr RowRange rows_read(RowRange out) {
+  RowRange in{INT_MAX, INT_MIN};
   for (int p = 0; p < L::phase_count; ++p) {
     const Phase ph = L::phase(p);
     const int u0 = -floor_div(-(out.lo - ph.first), L::out_step), u1 = floor_div(out.hi - ph.first, L::out_step);
@@ -41,18 +38,18 @@ constexpr Rows rows_read(Rows out) {
   return in;
 }
 
-constexpr Rows clip(Rows r, int length) { return {r.lo < 0 ? 0 : r.lo, r.hi > length - 1 ? length - 1 : r.hi}; }
-constexpr Rows join(Rows a, Rows b) { return {a.lo < b.lo ? a.lo : b.lo, a.hi > b.hi ? a.hi : b.hi}; }
+constexpr RowRange clip(RowRange r, int length) { return {r.lo < 0 ? 0 : r.lo, r.hi > length - 1 ? length - 1 : r.hi}; }
+constexpr RowRange join(RowRange a, RowRange b) { return {a.lo < b.lo ? a.lo : b.lo, a.hi > b.hi ? a.hi : b.hi}; }
 
-// Rows of layer l's output: all that layer l + 1 or a skip connection reads, from the rows already
+// RowRange of layer l's output: all that layer l + 1 or a skip connection reads, from the rows already
 // planned for the layers after it. A window network clips them to its length (beyond it is zero
 // padding); a ring keeps them (beyond its ends is the other side of the seam).
 template <class S, int l>
-constexpr void plan_backwards(std::array<Rows, S::layers>& r) {
+constexpr void plan_backwards(std::array<RowRange, S::layers>& r) {
   if constexpr (l >= 0) {
-    Rows need = rows_read<typename layer_of<S, l + 1>::type>(r[std::size_t(l + 1)]);
-    for (int d = l + 1; d < S::layers; ++d)
-      if (S::skip_source(d) == l) need = join(need, r[std::size_t(d)]);
+    RowRange need = rows_read<typename layer_of<S, l + 1>::type>(r[std::size_t(l + 1)]);
+    for (const LayerDescription& d : S::layer_table())
+      if (d.skip_source == l) need = join(need, r[std::size_t(d.index)]);
     r[std::size_t(l)] = S::ring ? need : clip(need, S::length_out(l));
     plan_backwards<S, l - 1>(r);
   }
@@ -60,8 +57,8 @@ constexpr void plan_backwards(std::array<Rows, S::layers>& r) {
 
 // Which rows of every layer part Part computes, from its share of the last layer's output.
 template <class S, int Part, int Parts>
-constexpr std::array<Rows, S::layers> plan_part() {
-  std::array<Rows, S::layers> r{};
+constexpr std::array<RowRange, S::layers> plan_part() {
+  std::array<RowRange, S::layers> r{};
   r[std::size_t(S::layers - 1)] = {Part * S::beams / Parts, (Part + 1) * S::beams / Parts - 1};
   plan_backwards<S, S::layers - 2>(r);
   return r;
@@ -70,8 +67,8 @@ constexpr std::array<Rows, S::layers> plan_part() {
 template <class S, int Part, int Parts>
 struct part_plan {
   static constexpr int last = S::layers - 1;
-  static constexpr std::array<Rows, S::layers> output = plan_part<S, Part, Parts>();
-  static constexpr Rows input = S::ring ? rows_read<typename layer_of<S, 0>::type>(output[0])
+  static constexpr std::array<RowRange, S::layers> output = plan_part<S, Part, Parts>();
+  static constexpr RowRange input = S::ring ? rows_read<typename layer_of<S, 0>::type>(output[0])
                                         : clip(rows_read<typename layer_of<S, 0>::type>(output[0]), S::beams);
 };
 
@@ -81,21 +78,14 @@ struct part_layer {
   using whole = typename layer_of<S, l>::type;
   using plan = part_plan<S, Part, Parts>;
   using T = typename S::scalar;
-  static constexpr Rows out = plan::output[std::size_t(l)];
-  static constexpr Rows in = l == 0 ? plan::input : plan::output[std::size_t(l == 0 ? 0 : l - 1)];
+  static constexpr RowRange out = plan::output[std::size_t(l)];
+  static constexpr RowRange in = l == 0 ? plan::input : plan::output[std::size_t(l == 0 ? 0 : l - 1)];
   static_assert(in.lo <= in.hi && out.lo <= out.hi, "hallucinate: a part has no rows (more parts than beams?)");
   static constexpr int rows_in = in.hi - in.lo + 1, rows_out = out.hi - out.lo + 1;
-  // Where the part's row 0 sits moves the padding: conv output t reads t * stride + k - padding,
-  // transposed-conv output t reads (t + padding - k) / stride.
-  static constexpr int padding = whole::transposed ? whole::padding + out.lo - whole::stride * in.lo
-                                                   : whole::padding + in.lo - whole::stride * out.lo;
+  static constexpr int padding = layer_frame_padding(whole::kind, whole::padding, whole::stride, in.lo, out.lo);
   static_assert(padding >= 0, "hallucinate: a part's frame needs a negative padding");
-  using frame = std::conditional_t<
-      whole::transposed,
-      ConvTranspose1dLayer<T, whole::in_channels, whole::out_channels, whole::kernel, whole::stride, padding, 0,
-                           rows_in, rows_out>,
-      Conv1dLayer<T, whole::in_channels, whole::out_channels, whole::kernel, whole::stride, padding, rows_in,
-                  rows_out>>;
+  using frame = ConvLayer<whole::kind, T, whole::in_channels, whole::out_channels, whole::kernel, whole::stride,
+                          padding, rows_in, rows_out>;
 
   // What the kernels read: the frame's shape, the whole layer's weights.
   static constexpr int in_channels = frame::in_channels, out_channels = frame::out_channels;
@@ -121,7 +111,7 @@ struct part_activations<S, Part, Parts, std::integer_sequence<int, l...>> {
 template <class S, int Part, int Parts>
 struct PartWorkspace {
   using plan = part_plan<S, Part, Parts>;
-  static constexpr Rows share = plan::output[std::size_t(plan::last)];
+  static constexpr RowRange share = plan::output[std::size_t(plan::last)];
   static constexpr int first = share.lo, count = share.hi - share.lo + 1;
   typename part_activations<S, Part, Parts, std::make_integer_sequence<int, S::layers>>::type activations{};
   alignas(64) std::array<typename S::scalar, static_cast<std::size_t>(count)> raw_output{};
@@ -151,13 +141,14 @@ void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) no
   const auto& whole = net.template layer<l>();
   const PL layer{whole.weight, whole.bias};
   const auto* x = std::get<l>(ws.activations).row(0);
-  if constexpr (l == S::layers - 1) {
+  constexpr LayerDescription d = S::layer(l);
+  if constexpr (d.last) {
     static_assert(PL::out_channels == 1, "hallucinate: the last layer must have one channel");
     convolve<false, false>(layer, x, ws.raw_output.data(), static_cast<decltype(x)>(nullptr));
   } else {
     auto* y = std::get<l + 1>(ws.activations).row(0);
-    if constexpr (S::skip_source(l) >= 0) {
-      constexpr int e = S::skip_source(l);
+    if constexpr (d.skip_source >= 0) {
+      constexpr int e = d.skip_source;
       // The skip adds the encoder's output row for row; the encoder's rows begin elsewhere in its frame.
       constexpr int shift = PL::out.lo - part_plan<S, Part, Parts>::output[std::size_t(e)].lo;
       const auto* add = std::get<e + 1>(ws.activations).row(shift);

@@ -1,5 +1,5 @@
 #include <hallucinate/network.hpp>
 using namespace hallucinate;
-using Bad = Spec<128, DefaultChannels, Paddings<2, 2, 2, 2>, Paddings<2, 2, 2, 2>, Paddings<2, 1, 1, 1>, 5, 2,
+using Bad = Spec<128, DefaultChannels, EncoderPaddings<2, 2, 2, 2>, DecoderPaddings<2, 2, 2, 2>, OutputPaddings<2, 1, 1, 1>, 5, 2,
                  Skip::none, std::ratio<2>, float>;
 Network<Bad> net;

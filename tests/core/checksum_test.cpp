@@ -324,3 +324,45 @@ TEST_CASE("seal_checksum refuses files it cannot seal") {
   REQUIRE(io::seal_checksum(again.data(), again.size()).ok());
   CHECK(again == b);
 }
+
+TEST_CASE("Checksum::required refuses a file without the crc32 entry with its own status, and nothing else") {
+  const Bytes sealed = golden_file("authors_add_g2.safetensors");
+  const Bytes bare = golden_file("authors_add_g2_nocrc.safetensors");
+  const Bytes none = golden_file("authors_add_g2_nometa.safetensors");
+  auto net = std::make_unique<Net>();
+  // Without the entry: refused, clean, and the network untouched (still blank).
+  for (const Bytes* b : {&bare, &none}) {
+    const Status s = io::load_safetensors(b->data(), b->size(), *net, io::Checksum::required);
+    CHECK(s.code() == StatusCode::checksum_missing);
+    CHECK(clean(s));
+    CHECK(std::string(s.message()).find("crc32") != std::string::npos);
+    CHECK_FALSE(net->loaded());
+  }
+  // The default still loads them.
+  CHECK(io::load_safetensors(bare.data(), bare.size(), *net).ok());
+  // A sealed file loads when the checksum is required; a damaged one is still a mismatch.
+  auto required = std::make_unique<Net>();
+  CHECK(io::load_safetensors(sealed.data(), sealed.size(), *required, io::Checksum::required).ok());
+  Bytes damaged = sealed;
+  damaged[damaged.size() - 1] ^= 0x01;
+  CHECK(io::load_safetensors(damaged.data(), damaged.size(), *required, io::Checksum::required).code() ==
+        StatusCode::checksum_mismatch);
+  // The gap it closes (docs/safety.md): one flipped bit in the key's name turns the check off by
+  // default, but not when it is required.
+  const std::string h = header_of(sealed);
+  const std::size_t at = h.find("\"crc32\"");
+  REQUIRE(at != std::string::npos);
+  Bytes renamed = sealed;
+  renamed[8 + at + 1] ^= 0x02;  // 'c' -> 'a': "arc32"
+  auto loose = std::make_unique<Net>();
+  CHECK(io::load_safetensors(renamed.data(), renamed.size(), *loose).ok());
+  CHECK(io::load_safetensors(renamed.data(), renamed.size(), *required, io::Checksum::required).code() ==
+        StatusCode::checksum_missing);
+  // And the file loader passes the mode on, naming the file.
+  const std::string path = test::golden("authors_add_g2_nocrc.safetensors");
+  auto from_file = std::make_unique<Net>();
+  const Status f = io::load_safetensors_file(path.c_str(), *from_file, io::Checksum::required);
+  CHECK(f.code() == StatusCode::checksum_missing);
+  CHECK(std::string(f.message()).find(path) != std::string::npos);
+  CHECK_FALSE(from_file->loaded());
+}

@@ -119,7 +119,7 @@ TEST_CASE("the ring has no seam: turning the scan by 16 beams turns the output b
 
 TEST_CASE("the ring equals the window network's interior, 60 beams or more from the window's ends") {
   // A window of 126 + 16 * 20 beams starting on the ring's 16-beam lattice.
-  using Wide = Spec<126 + 16 * 20, DefaultChannels, Paddings<3, 2, 2, 2>, Paddings<2, 2, 2, 3>, Paddings<1, 1, 1, 1>,
+  using Wide = Spec<126 + 16 * 20, DefaultChannels, EncoderPaddings<3, 2, 2, 2>, DecoderPaddings<2, 2, 2, 3>, OutputPaddings<1, 1, 1, 1>,
                     5, 2, Skip::add, std::ratio<2>, float>;
   auto ring = load<DefaultRingSpec>("ring_authors_add_g2");
   auto wide = std::make_unique<Network<Wide>>();

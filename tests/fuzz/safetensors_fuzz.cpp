@@ -23,7 +23,7 @@ using namespace hallucinate;
 namespace {
 
 // depth 1: Conv1d 1 -> 2 and ConvTranspose1d 2 -> 1 on 8 beams.
-using TinySpec = Spec<8, Channels<2>, Paddings<2>, Paddings<2>, Paddings<1>, 5, 2, Skip::add, std::ratio<2>, float>;
+using TinySpec = Spec<8, Channels<2>, EncoderPaddings<2>, DecoderPaddings<2>, OutputPaddings<1>, 5, 2, Skip::add, std::ratio<2>, float>;
 
 // The default network's data section size: folded-away BatchNorm tensors included (4 x out_channels
 // floats and one I64 counter per layer), as the trainer's files lay them out.

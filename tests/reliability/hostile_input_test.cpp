@@ -110,7 +110,7 @@ TEST_CASE("an unloaded network outputs zeros, in range") {
 // promises there. Weights are arbitrary (no file has this shape); gamma 1/2 uses the sqrt head.
 template <class Gamma>
 void check_narrow_network() {
-  using Narrow = Spec<2, Channels<3>, Paddings<1>, Paddings<1>, Paddings<0>, 3, 1, Skip::add, Gamma, float>;
+  using Narrow = Spec<2, Channels<3>, EncoderPaddings<1>, DecoderPaddings<1>, OutputPaddings<0>, 3, 1, Skip::add, Gamma, float>;
   using N2 = Network<Narrow>;
   auto net = std::make_unique<N2>();
   auto ws = std::make_unique<typename N2::Workspace>();

@@ -15,7 +15,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "hallucinate/groundtruth/status.hpp"
+#include "../numbers.hpp"
+#include "status.hpp"
 
 namespace hallucinate::groundtruth {
 
@@ -72,7 +73,7 @@ struct HeightBand {
 
 namespace detail {
 
-inline constexpr double two_pi = 6.283185307179586476925286766559;
+using hallucinate::two_pi;
 
 inline bool valid_geometry(const ScanGeometry& g) {
   return g.beam_count > 0 && std::isfinite(g.angle_min) && std::isfinite(g.angle_increment) &&

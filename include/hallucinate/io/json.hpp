@@ -1,5 +1,5 @@
 // A small allocation-free JSON reader, enough for a safetensors header: it walks the text in place,
-// hands out strings as raw views (escapes left in; compare with json_string_equals), and never
+// hands out strings as raw views (escapes left in; compare with json::string_equals), and never
 // recurses deeper than max_depth, so no file can exhaust the stack.
 #pragma once
 

@@ -56,15 +56,6 @@ inline bool parse_tensor_name(std::string_view name, int& layer, Field& field) n
   return false;
 }
 
-template <class S, class F, int... l>
-void for_each_layer_index(F&& f, std::integer_sequence<int, l...>) {
-  (f(std::integral_constant<int, l>{}), ...);
-}
-template <class S, class F>
-void for_each_layer_index(F&& f) {
-  for_each_layer_index<S>(std::forward<F>(f), std::make_integer_sequence<int, S::layers>{});
-}
-
 inline void format_shape(const TensorInfo& t, char* out, std::size_t capacity) noexcept {
   std::size_t at = 0;
   at += static_cast<std::size_t>(std::snprintf(out, capacity, "["));
@@ -74,167 +65,180 @@ inline void format_shape(const TensorInfo& t, char* out, std::size_t capacity) n
   std::snprintf(out + at, capacity - at, "]");
 }
 
-}  // namespace detail
-
+// The file's tensors by layer and field; `have` says which were there.
 template <class S>
-Status load_safetensors(const void* bytes, std::size_t size, Network<S>& net) noexcept {
-  using scalar = typename S::scalar;
+struct FoundTensors {
+  TensorInfo tensor[S::layers][field_count];
+  bool have[S::layers][field_count] = {};
+};
+
+// Step 1: every tensor is one this network has, once, of a float dtype (num_batches_tracked a scalar).
+template <class S>
+Status collect_tensors(const SafetensorsView& file, FoundTensors<S>& found) noexcept {
   constexpr int layers = S::layers;
-  SafetensorsView file;
-  Status status = file.open(bytes, size);
-  if (!status) return status;
-
-  RuntimeSettings settings;
-  if (!(status = check_metadata<S>(file, settings))) return status;
-
-  // Pass 1: every tensor is one we expect, once, with the right shape and finite values.
-  TensorInfo found[layers][detail::field_count];
-  bool have[layers][detail::field_count] = {};
+  Status status;
   file.for_each_tensor([&](const TensorInfo& t) {
     char name[128];
     std::size_t length = 0;
     int l = -1;
-    detail::Field f = detail::conv_weight;
+    Field f = conv_weight;
     const ShortName shown(t.name);
     if (!json::decode_string(t.name, name, sizeof name, length) ||
-        !detail::parse_tensor_name(std::string_view(name, length), l, f)) {
+        !parse_tensor_name(std::string_view(name, length), l, f)) {
       status = Status::error(StatusCode::unexpected_tensor,
                              "unexpected tensor '%s': this network has only convs.{0..%d}.{weight,bias} and "
                              "bns.{0..%d}.{weight,bias,running_mean,running_var,num_batches_tracked}",
                              shown.text, layers - 1, layers - 1);
-      return false;
-    }
-    if (l >= layers) {
+    } else if (l >= layers) {
       status = Status::error(StatusCode::unexpected_tensor,
                              "unexpected tensor '%s': this network has %d layers (0..%d); the file's model is deeper",
                              shown.text, layers, layers - 1);
-      return false;
-    }
-    if (have[l][f]) {
+    } else if (found.have[l][f]) {
       status = Status::error(StatusCode::duplicate_tensor, "tensor '%s' appears twice in the file", shown.text);
-      return false;
+    } else {
+      found.have[l][f] = true;
+      found.tensor[l][f] = t;
+      if (f == bn_count) {
+        if (t.elements() > 1)
+          status = Status::error(StatusCode::shape_mismatch, "tensor '%s' should be a scalar", shown.text);
+      } else if (!dtype_is_float(t.dtype)) {
+        status = Status::error(StatusCode::unsupported_dtype, "tensor '%s' has dtype %s; expected F32, F64, F16 or BF16",
+                               shown.text, ShortName(t.dtype_name).text);
+      }
     }
-    have[l][f] = true;
-    found[l][f] = t;
-    if (f == detail::bn_count) return t.elements() <= 1 || (status = Status::error(StatusCode::shape_mismatch,
-                                              "tensor '%s' should be a scalar", shown.text), false);
-    if (!dtype_is_float(t.dtype)) {
-      status = Status::error(StatusCode::unsupported_dtype, "tensor '%s' has dtype %s; expected F32, F64, F16 or BF16",
-                             shown.text, ShortName(t.dtype_name).text);
-      return false;
-    }
-    return true;
+    return status.ok();  // false stops the walk at the first bad tensor
   });
-  if (!status) return status;
+  return status;
+}
 
-  // Shapes, presence and values, layer by layer (the shapes depend on the compile-time layer type).
-  detail::for_each_layer_index<S>([&](auto index) {
-    constexpr int l = decltype(index)::value;
-    using L = typename Network<S>::template layer_type<l>;
-    if (!status) return;
-    for (int f = 0; f < detail::bn_count; ++f) {
-      if (!have[l][f]) {
-        status = Status::error(StatusCode::missing_tensor, "tensor '%s.%d.%s' is missing from the file",
-                               f < detail::bn_weight ? "convs" : "bns", l, detail::field_names[f]);
-        return;
-      }
-      const TensorInfo& t = found[l][f];
-      std::uint64_t want[3] = {static_cast<std::uint64_t>(L::out_channels), 0, 0};
-      int rank = 1;
-      if (f == detail::conv_weight) {
-        rank = 3;
-        // Conv1d: [out, in, k]; ConvTranspose1d: [in, out, k].
-        want[0] = static_cast<std::uint64_t>(L::transposed ? L::in_channels : L::out_channels);
-        want[1] = static_cast<std::uint64_t>(L::transposed ? L::out_channels : L::in_channels);
-        want[2] = static_cast<std::uint64_t>(L::kernel);
-      }
-      bool same = t.rank == rank;
-      for (int d = 0; same && d < rank; ++d) same = t.shape[d] == want[d];
+// Step 2: every tensor the layer table names is there, of the table's shape, with finite values (and
+// no negative variance).
+template <class S>
+Status check_shapes_and_values(const FoundTensors<S>& found) noexcept {
+  for (const LayerDescription& d : S::layer_table()) {
+    const int l = d.index;
+    for (int f = 0; f < bn_count; ++f) {
+      if (!found.have[l][f])
+        return Status::error(StatusCode::missing_tensor, "tensor '%s.%d.%s' is missing from the file",
+                             f < bn_weight ? "convs" : "bns", l, field_names[f]);
+      const TensorInfo& t = found.tensor[l][f];
+      TensorInfo want;
+      want.rank = f == conv_weight ? 3 : 1;
+      for (int i = 0; i < want.rank; ++i)
+        want.shape[i] = static_cast<std::uint64_t>(f == conv_weight ? d.torch_weight_shape(i) : d.out_channels);
+      bool same = t.rank == want.rank;
+      for (int i = 0; same && i < want.rank; ++i) same = t.shape[i] == want.shape[i];
       if (!same) {
         char got[96], expected[96];
-        detail::format_shape(t, got, sizeof got);
-        TensorInfo e;
-        e.rank = rank;
-        for (int d = 0; d < rank; ++d) e.shape[d] = want[d];
-        detail::format_shape(e, expected, sizeof expected);
-        status = Status::error(StatusCode::shape_mismatch, "tensor '%s' has shape %s; this network expects %s",
-                               ShortName(t.name).text, got, expected);
-        return;
+        format_shape(t, got, sizeof got);
+        format_shape(want, expected, sizeof expected);
+        return Status::error(StatusCode::shape_mismatch, "tensor '%s' has shape %s; this network expects %s",
+                             ShortName(t.name).text, got, expected);
       }
       const std::uint64_t n = t.elements();
       for (std::uint64_t i = 0; i < n; ++i) {
         const double v = t.value(static_cast<std::size_t>(i));
-        if (!std::isfinite(v)) {
-          status = Status::error(StatusCode::bad_value, "tensor '%s' element %llu is %s", ShortName(t.name).text,
-                                 static_cast<unsigned long long>(i), std::isnan(v) ? "NaN" : "infinite");
-          return;
-        }
-        if (f == detail::bn_var && v < 0) {
-          status = Status::error(StatusCode::bad_value, "tensor '%s' element %llu is negative (%g): a variance cannot be",
-                                 ShortName(t.name).text, static_cast<unsigned long long>(i), v);
-          return;
-        }
+        if (!std::isfinite(v))
+          return Status::error(StatusCode::bad_value, "tensor '%s' element %llu is %s", ShortName(t.name).text,
+                               static_cast<unsigned long long>(i), std::isnan(v) ? "NaN" : "infinite");
+        if (f == bn_var && v < 0)
+          return Status::error(StatusCode::bad_value, "tensor '%s' element %llu is negative (%g): a variance cannot be",
+                               ShortName(t.name).text, static_cast<unsigned long long>(i), v);
       }
     }
-  });
-  if (!status) return status;
-
-  // No two tensors may share bytes (a corrupt or hand-made file could alias them).
-  {
-    const TensorInfo* all[layers * detail::field_count];
-    int count = 0;
-    for (int l = 0; l < layers; ++l)
-      for (int f = 0; f < detail::field_count; ++f)
-        if (have[l][f] && found[l][f].end > found[l][f].begin) all[count++] = &found[l][f];
-    for (int i = 1; i < count; ++i)  // insertion sort by begin: at most a few dozen entries
-      for (int j = i; j > 0 && all[j]->begin < all[j - 1]->begin; --j) std::swap(all[j], all[j - 1]);
-    for (int i = 1; i < count; ++i)
-      if (all[i]->begin < all[i - 1]->end)
-        return Status::error(StatusCode::bad_offsets, "tensors '%s' and '%s' overlap in the data section",
-                             ShortName(all[i - 1]->name).text, ShortName(all[i]->name).text);
   }
+  return Status::success();
+}
 
-  // Pass 2 (check) and pass 3 (write): fold BatchNorm, y = g (conv(x) - mean) / sqrt(var + eps) + b.
-  auto fold = [&](auto index, bool write) {
+// Step 3: no two tensors share bytes (a corrupt or hand-made file could alias them).
+template <class S>
+Status check_no_overlap(const FoundTensors<S>& found) noexcept {
+  const TensorInfo* all[S::layers * field_count];
+  int count = 0;
+  for (int l = 0; l < S::layers; ++l)
+    for (int f = 0; f < field_count; ++f)
+      if (found.have[l][f] && found.tensor[l][f].end > found.tensor[l][f].begin) all[count++] = &found.tensor[l][f];
+  for (int i = 1; i < count; ++i)  // insertion sort by begin: at most a few dozen entries
+    for (int j = i; j > 0 && all[j]->begin < all[j - 1]->begin; --j) std::swap(all[j], all[j - 1]);
+  for (int i = 1; i < count; ++i)
+    if (all[i]->begin < all[i - 1]->end)
+      return Status::error(StatusCode::bad_offsets, "tensors '%s' and '%s' overlap in the data section",
+                           ShortName(all[i - 1]->name).text, ShortName(all[i]->name).text);
+  return Status::success();
+}
+
+// Step 4 (into = nullptr: only check that every folded number fits the scalar) and step 5 (write them
+// into the network): fold BatchNorm, y = g (conv(x) - mean) / sqrt(var + eps) + b. Checking first
+// needs no second copy of the weights, which an embedded caller may have no room for.
+template <class S>
+Status fold_batchnorm(const FoundTensors<S>& found, double bn_eps, Network<S>* into) noexcept {
+  using scalar = typename S::scalar;
+  Status status;
+  for_each_layer<S>([&](auto index) {
     constexpr int l = decltype(index)::value;
+    constexpr LayerDescription d = S::layer(l);
     using L = typename Network<S>::template layer_type<l>;
     if (!status) return;
-    const TensorInfo* t = found[l];
-    for (int o = 0; o < L::out_channels; ++o) {
+    const TensorInfo* t = found.tensor[l];
+    for (int o = 0; o < d.out_channels; ++o) {
       const std::size_t oi = static_cast<std::size_t>(o);
-      const double scale = t[detail::bn_weight].value(oi) / std::sqrt(t[detail::bn_var].value(oi) + settings.bn_eps);
-      const double shift = t[detail::bn_bias].value(oi) - t[detail::bn_mean].value(oi) * scale;
-      const scalar bias = static_cast<scalar>(t[detail::conv_bias].value(oi) * scale + shift);
+      const double scale = t[bn_weight].value(oi) / std::sqrt(t[bn_var].value(oi) + bn_eps);
+      const double shift = t[bn_bias].value(oi) - t[bn_mean].value(oi) * scale;
+      const scalar bias = static_cast<scalar>(t[conv_bias].value(oi) * scale + shift);
       if (!std::isfinite(bias)) {
         status = Status::error(StatusCode::bad_value, "layer %d channel %d: the folded bias overflows", l, o);
         return;
       }
-      if (write) net.template layer<l>().bias[oi] = bias;
-      for (int i = 0; i < L::in_channels; ++i)
-        for (int k = 0; k < L::kernel; ++k) {
-          const std::size_t src = L::transposed
-              ? (static_cast<std::size_t>(i) * L::out_channels + oi) * L::kernel + static_cast<std::size_t>(k)
-              : (oi * L::in_channels + static_cast<std::size_t>(i)) * L::kernel + static_cast<std::size_t>(k);
-          const scalar w = static_cast<scalar>(t[detail::conv_weight].value(src) * scale);
+      if (into) into->template layer<l>().bias[oi] = bias;
+      for (int i = 0; i < d.in_channels; ++i)
+        for (int k = 0; k < d.kernel; ++k) {
+          const scalar w = static_cast<scalar>(t[conv_weight].value(d.torch_index(o, i, k)) * scale);
           if (!std::isfinite(w)) {
             status = Status::error(StatusCode::bad_value, "layer %d: a folded weight overflows the scalar type", l);
             return;
           }
-          if (write) net.template layer<l>().weight[L::packed_index(o, i, k)] = w;
+          if (into) into->template layer<l>().weight[L::packed_index(o, i, k)] = w;
         }
     }
-  };
-  detail::for_each_layer_index<S>([&](auto index) { fold(index, false); });
+  });
+  return status;
+}
+
+}  // namespace detail
+
+// Whether a file must carry the crc32 checksum (metadata.hpp) to load. Either way a checksum that
+// is there must match.
+enum class Checksum {
+  if_present,  // a file without it (a bare PyTorch save_file) loads unchecked
+  required,    // a file without it is refused: checksum_missing
+};
+
+// Loads the file's tensors into `net` in named steps, each returning at the first problem; the
+// network is written only in the last, after everything has been checked.
+template <class S>
+Status load_safetensors(const void* bytes, std::size_t size, Network<S>& net,
+                        Checksum checksum = Checksum::if_present) noexcept {
+  SafetensorsView file;
+  Status status = file.open(bytes, size);
   if (!status) return status;
-  detail::for_each_layer_index<S>([&](auto index) { fold(index, true); });
-  net.set_max_range(static_cast<scalar>(settings.max_range));
+  if (checksum == Checksum::required && !(status = require_checksum(file))) return status;
+  RuntimeSettings settings;
+  if (!(status = check_metadata<S>(file, settings))) return status;  // verifies the checksum first
+  detail::FoundTensors<S> found;
+  if (!(status = detail::collect_tensors<S>(file, found))) return status;
+  if (!(status = detail::check_shapes_and_values<S>(found))) return status;
+  if (!(status = detail::check_no_overlap<S>(found))) return status;
+  if (!(status = detail::fold_batchnorm<S>(found, settings.bn_eps, nullptr))) return status;
+  // Commit: nothing below can fail.
+  detail::fold_batchnorm<S>(found, settings.bn_eps, &net);
+  net.set_max_range(static_cast<typename S::scalar>(settings.max_range));
   net.set_loaded(true);
   return Status::success();
 }
 
 // Reads the whole file (one heap buffer, freed before returning; nothing throws) and loads it.
 template <class S>
-Status load_safetensors_file(const char* path, Network<S>& net) noexcept {
+Status load_safetensors_file(const char* path, Network<S>& net, Checksum checksum = Checksum::if_present) noexcept {
   if (path == nullptr) return Status::error(StatusCode::bad_argument, "no weights path given");
   std::FILE* f = std::fopen(path, "rb");
   if (f == nullptr) return Status::error(StatusCode::file_error, "cannot open '%s': %s", path, std::strerror(errno));
@@ -255,7 +259,7 @@ Status load_safetensors_file(const char* path, Network<S>& net) noexcept {
   if (std::fread(buffer.get(), 1, size, f) != size)
     return Status::error(StatusCode::file_error, "cannot read '%s': %s", path,
                          std::ferror(f) ? std::strerror(errno) : "file shrank while reading");
-  Status s = load_safetensors(buffer.get(), size, net);
+  Status s = load_safetensors(buffer.get(), size, net, checksum);
   if (!s) return Status::error(s.code(), "%s: %s", path, s.message());
   return s;
 }

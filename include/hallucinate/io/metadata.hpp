@@ -57,7 +57,7 @@ inline bool parse_ratio(std::string_view text, double& v) noexcept {
 // the CRC-32 (zlib.crc32) of the WHOLE file - length, header, data - with those 8 characters read as
 // '0'. A writer serialises "crc32":"00000000", then patches the CRC in place (seal_checksum; the
 // length does not change). The loader verifies it when present; a file without it (a bare PyTorch
-// save_file) loads unchecked.
+// save_file) loads unchecked, unless the caller requires it (require_checksum).
 inline constexpr const char* checksum_key = "crc32";
 
 namespace detail {
@@ -104,6 +104,18 @@ inline Status verify_checksum(const SafetensorsView& file) noexcept {
     return Status::error(StatusCode::checksum_mismatch,
                          "weights file checksum mismatch: %s says %08lx, the file gives %08lx (the file is damaged)",
                          checksum_key, static_cast<unsigned long>(stated), static_cast<unsigned long>(actual));
+  return Status::success();
+}
+
+// For a caller that refuses an unchecked file (load_safetensors with Checksum::required): the view
+// must carry a crc32 entry; verify_checksum then says whether it matches.
+inline Status require_checksum(const SafetensorsView& file) noexcept {
+  if (!file.valid()) return Status::error(StatusCode::bad_argument, "require_checksum: the view is not open");
+  std::string_view raw;
+  if (detail::checksum_entry(file, raw) == 0)
+    return Status::error(StatusCode::checksum_missing,
+                         "weights file has no '%s' checksum and this load requires one (python/add_checksum.py adds it)",
+                         checksum_key);
   return Status::success();
 }
 

@@ -30,7 +30,7 @@ struct TensorInfo {
   double value(std::size_t index) const noexcept { return element_as_double(dtype, data, index); }
 };
 
-// Prints at most `cap` characters of a name, safe for a one-line message.
+// A name cut to fit one line of a message, with "..." where it was cut.
 struct ShortName {
   char text[72];
   explicit ShortName(std::string_view raw) noexcept {

@@ -8,16 +8,10 @@
 #include <cstddef>
 #include <utility>
 
+#include "geometry.hpp"
 #include "simd.hpp"
 
 namespace hallucinate {
-
-struct Phase {
-  static constexpr int max_taps = 32;
-  int first = 0, count = 0, taps = 0;
-  int tap[max_taps] = {};     // kernel index k
-  int offset[max_taps] = {};  // input row of u = 0
-};
 
 namespace kernel {
 

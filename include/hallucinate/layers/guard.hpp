@@ -26,20 +26,7 @@ HALLUCINATE_INLINE V head(V v) noexcept {
   using g = std::ratio<Gamma::num, Gamma::den>;
   v = v > T(0) ? v : T(0);  // ReLU; NaN -> 0
   v = v < T(1) ? v : T(1);  // clamp(max = 1)
-  if constexpr (g::den == 1) {
-    return integer_power<g::num>(v);
-  } else if constexpr (std::is_same<V, T>::value) {
-    return gamma_power<g>(v);
-  } else if constexpr (g::den == 2) {
-    V r = v;
-    for (int i = 0; i < static_cast<int>(sizeof(V) / sizeof(T)); ++i) r[i] = std::sqrt(v[i]);
-    return integer_power<g::num>(r);
-  } else {
-    V r = v;
-    for (int i = 0; i < static_cast<int>(sizeof(V) / sizeof(T)); ++i)
-      r[i] = std::pow(v[i], static_cast<T>(g::num) / static_cast<T>(g::den));
-    return r;
-  }
+  return gamma_power<g>(v);
 }
 
 // Applies f(in chunk) -> out chunk over n values in whole vectors, the last one overlapping.

@@ -67,9 +67,20 @@ HALLUCINATE_INLINE T sum(vec<T> v) noexcept {
   return s;
 }
 #else
+// One lane: the same calls on plain scalars, for code that is written once for both (train/kernels.hpp).
 inline constexpr int bytes = 0, registers = 0;
 template <class T>
 inline constexpr int lanes = 1;
+template <class T>
+using vec = T;
+template <class T>
+HALLUCINATE_INLINE T load(const T* p) noexcept {
+  return *p;
+}
+template <class T>
+HALLUCINATE_INLINE void store(T* p, T v) noexcept {
+  *p = v;
+}
 #endif
 
 }  // namespace hallucinate::simd

@@ -4,9 +4,11 @@
 
 #include <cmath>
 
+#include "../numbers.hpp"
+
 namespace hallucinate::scan {
 
-constexpr double pi = 3.14159265358979323846;
+using hallucinate::pi;
 constexpr double degrees = pi / 180.0;
 
 // Grid beams [first, first + count) (modulo beams in a ring) that one laser beam overlaps.

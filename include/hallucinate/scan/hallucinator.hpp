@@ -58,7 +58,7 @@ struct OneCore {
 };
 
 // CoreCount 2 lets process() run the network on a SecondCore too; its Workspace then also holds both
-// halves' activations (SplitWorkspace<Spec, 2>: about 44 KB for DefaultSpec, 190 KB for the ring).
+// halves' activations (SplitWorkspace<Spec, 2>; sizeof says how much).
 template <class Spec, int MaxBeams = 2048, int MaxLasers = 3, int CoreCount = 1>
 class Hallucinator {
  public:
@@ -218,13 +218,8 @@ class Hallucinator {
 
  private:
   static constexpr std::size_t at(int i) noexcept { return static_cast<std::size_t>(i); }
-  // The encoder's stride product (16 for 4 layers of stride 2): the network's output pattern repeats
-  // when its input shifts by this many beams, and only then.
-  static constexpr int total_stride() noexcept {
-    int s = 1;
-    for (int l = 0; l < Spec::depth; ++l) s *= Spec::stride;
-    return s;
-  }
+  // The network's output pattern repeats when its input shifts by the encoder's stride product, and only then.
+  static constexpr int total_stride() noexcept { return Spec::total_stride(); }
   int wrap(int j) const noexcept { return j < grid_.beams ? j : j - grid_.beams; }
   // f(grid beam) for each grid beam a laser beam overlaps, wrapping round a ring. A beam on exactly
   // one grid beam, the usual case, skips the loop: a branch on the geometry, not on the data.

@@ -8,6 +8,8 @@
 #include <numeric>
 #include <vector>
 
+#include "../numbers.hpp"
+
 namespace hallucinate::train {
 
 __extension__ typedef unsigned __int128 wide;  // GCC and Clang on 64-bit targets
@@ -39,8 +41,8 @@ struct Random {
     const double u1 = 1.0 - uniform();  // (0, 1]
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    out[0] = r * std::cos(6.283185307179586 * u2);
-    out[1] = r * std::sin(6.283185307179586 * u2);
+    out[0] = r * std::cos(two_pi * u2);
+    out[1] = r * std::sin(two_pi * u2);
   }
 };
 

@@ -40,21 +40,6 @@ struct Rows {
   }
 };
 
-// d yhat / d c of the head yhat = c^gamma, for c in (0, 1].
-template <class Gamma, class T>
-inline T gamma_slope(T c) noexcept {
-  using g = std::ratio<Gamma::num, Gamma::den>;
-  if constexpr (g::num == 1 && g::den == 1) {
-    return T(1);
-  } else if constexpr (g::den == 1) {
-    return T(g::num) * integer_power<g::num - 1>(c);
-  } else if constexpr (g::num == 1 && g::den == 2) {
-    return T(0.5) / std::sqrt(c);
-  } else {
-    return T(g::num) / T(g::den) * std::pow(c, T(g::num) / T(g::den) - T(1));
-  }
-}
-
 template <class S>
 class Backprop {
  public:

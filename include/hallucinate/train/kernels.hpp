@@ -7,6 +7,8 @@
 
 #include <cstddef>
 
+#include "../layers/simd.hpp"
+
 namespace hallucinate::train {
 
 // Row r of a matrix that spans a batch: sample r / per_sample, local row r % per_sample.
@@ -23,70 +25,58 @@ struct RowMap {
 
 namespace kernel_detail {
 
-// The widest vector the compiler was told it may use; GCC/Clang vector extensions, so the same
-// code becomes AVX-512, AVX or SSE instructions (or scalar code) for whatever target is built.
-#if defined(__AVX512F__)
-constexpr int vector_bytes = 64;
-#elif defined(__AVX__)
-constexpr int vector_bytes = 32;
-#else
-constexpr int vector_bytes = 16;
-#endif
+// Vectors of the width the compiler was told it may use (layers/simd.hpp, one lane without vector
+// extensions). Register tile: 6 rows x 4 vectors = 24 accumulators where there are 32 vector
+// registers (AVX-512, NEON), 6 x 2 = 12 with 16 (AVX, SSE); measured faster per training step.
 template <class T>
-struct Vector {
-  typedef T type __attribute__((vector_size(vector_bytes)));
-  static constexpr int width = vector_bytes / static_cast<int>(sizeof(T));
-  static type load(const T* p) noexcept {
-    type v;
-    __builtin_memcpy(&v, p, sizeof v);
-    return v;
-  }
-  static void store(T* p, type v) noexcept { __builtin_memcpy(p, &v, sizeof v); }
-};
+using vec = simd::vec<T>;
+template <class T>
+inline constexpr int width = simd::lanes<T>;
+constexpr int tile_rows = 6, tile_vectors = simd::registers >= 32 ? 4 : 2;
 
-// Register tile: 6 rows x 4 vectors = 24 accumulators where there are 32 vector registers (AVX-512,
-// NEON; about 12% faster per training step than 6 x 2 there), 6 x 2 = 12 with 16 (AVX, SSE).
-#if defined(__AVX512F__) || defined(__aarch64__)
-constexpr int tile_rows = 6, tile_vectors = 4;
-#else
-constexpr int tile_rows = 6, tile_vectors = 2;
-#endif
+// A register tile of MR x NV accumulator vectors, and its one step: acc[m][..] += a(m) * b[..], a row
+// of NV vectors of B against MR scalars. Both products below are loops of this step.
+template <class T, int MR, int NV>
+HALLUCINATE_INLINE void clear_tile(vec<T> (&acc)[MR][NV]) noexcept {
+#pragma GCC unroll 16
+  for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 16
+    for (int v = 0; v < NV; ++v) acc[m][v] = vec<T>{};
+}
+template <class T, int MR, int NV, class A>
+HALLUCINATE_INLINE void tile_step(vec<T> (&acc)[MR][NV], const T* b, A&& a) noexcept {
+  vec<T> bv[NV];
+#pragma GCC unroll 16
+  for (int v = 0; v < NV; ++v) bv[v] = simd::load(b + v * width<T>);
+#pragma GCC unroll 16
+  for (int m = 0; m < MR; ++m) {
+    const T av = a(m);
+#pragma GCC unroll 16
+    for (int v = 0; v < NV; ++v) acc[m][v] += av * bv[v];
+  }
+}
 
 // c[m][n0 ..) (=|+=) sum_p a[m][p] * B[p][n0 ..) for NV vectors of columns. Rows of C may overlap
 // in memory: each row is added in turn, after the previous row's store, so overlapping windows sum.
 template <class T, int P, int N, int MR, int NV, bool Add>
 inline void product_tile(const T* const* a, T* const* c, const T* b, const T* bias) noexcept {
-  using V = Vector<T>;
-  using v_t = typename V::type;
-  constexpr int W = V::width;
+  using v_t = vec<T>;
+  constexpr int W = width<T>;
   v_t acc[MR][NV];
-#pragma GCC unroll 16
-  for (int m = 0; m < MR; ++m)
-#pragma GCC unroll 16
-    for (int v = 0; v < NV; ++v) acc[m][v] = v_t{};
-  for (int p = 0; p < P; ++p) {
-    const T* bp = b + static_cast<std::ptrdiff_t>(p) * N;
-    v_t bv[NV];
-#pragma GCC unroll 16
-    for (int v = 0; v < NV; ++v) bv[v] = V::load(bp + v * W);
-#pragma GCC unroll 16
-    for (int m = 0; m < MR; ++m) {
-      const T av = a[m][p];
-#pragma GCC unroll 16
-      for (int v = 0; v < NV; ++v) acc[m][v] += av * bv[v];
-    }
-  }
+  clear_tile<T>(acc);
+  for (int p = 0; p < P; ++p)
+    tile_step<T>(acc, b + static_cast<std::ptrdiff_t>(p) * N, [&](int m) { return a[m][p]; });
 #pragma GCC unroll 16
   for (int m = 0; m < MR; ++m) {
 #pragma GCC unroll 16
     for (int v = 0; v < NV; ++v) {
       T* cm = c[m] + v * W;
       if constexpr (Add) {
-        V::store(cm, V::load(cm) + acc[m][v]);
+        simd::store(cm, simd::load(cm) + acc[m][v]);
       } else if (bias != nullptr) {
-        V::store(cm, acc[m][v] + V::load(bias + v * W));
+        simd::store(cm, acc[m][v] + simd::load(bias + v * W));
       } else {
-        V::store(cm, acc[m][v]);
+        simd::store(cm, acc[m][v]);
       }
     }
   }
@@ -139,7 +129,7 @@ template <class T, int P, int N, bool Add>
 inline void product(const RowMap<const T>& a, const RowMap<T>& c, int rows, const T* b,
                     const T* bias = nullptr) noexcept {
   using namespace kernel_detail;
-  constexpr int W = Vector<T>::width;
+  constexpr int W = width<T>;
   constexpr int vectors = N / W;
   constexpr int pairs = vectors / tile_vectors;
   for (int j = 0; j < pairs; ++j) product_columns<T, P, N, tile_vectors, 0, Add>(a, c, rows, b, j * tile_vectors * W, bias);
@@ -154,36 +144,23 @@ namespace kernel_detail {
 template <class T, int M, int N, int MR, int NV, int NR>
 inline void outer_tile(const RowMap<const T>& a, const RowMap<const T>& b, int samples, int m0, int n0,
                        T* g) noexcept {
-  using V = Vector<T>;
-  using v_t = typename V::type;
-  constexpr int W = V::width;
+  using v_t = vec<T>;
+  constexpr int W = width<T>;
   if constexpr (NV > 0) {
     v_t acc[MR][NV];
-#pragma GCC unroll 16
-    for (int m = 0; m < MR; ++m)
-#pragma GCC unroll 16
-      for (int v = 0; v < NV; ++v) acc[m][v] = v_t{};
+    clear_tile<T>(acc);
     for (int s = 0; s < samples; ++s) {
       const T* ar = a.base + s * a.sample_stride + m0;
       const T* br = b.base + s * b.sample_stride + n0;
-      for (int t = 0; t < a.per_sample; ++t, ar += a.row_stride, br += b.row_stride) {
-        v_t bv[NV];
-#pragma GCC unroll 16
-        for (int v = 0; v < NV; ++v) bv[v] = V::load(br + v * W);
-#pragma GCC unroll 16
-        for (int m = 0; m < MR; ++m) {
-          const T av = ar[m];
-#pragma GCC unroll 16
-          for (int v = 0; v < NV; ++v) acc[m][v] += av * bv[v];
-        }
-      }
+      for (int t = 0; t < a.per_sample; ++t, ar += a.row_stride, br += b.row_stride)
+        tile_step<T>(acc, br, [ar](int m) { return ar[m]; });
     }
 #pragma GCC unroll 16
     for (int m = 0; m < MR; ++m)
 #pragma GCC unroll 16
       for (int v = 0; v < NV; ++v) {
         T* gp = g + static_cast<std::ptrdiff_t>(m0 + m) * N + n0 + v * W;
-        V::store(gp, V::load(gp) + acc[m][v]);
+        simd::store(gp, simd::load(gp) + acc[m][v]);
       }
   } else {
     T acc[MR][NR] = {};
@@ -212,7 +189,7 @@ inline void outer_columns(const RowMap<const T>& a, const RowMap<const T>& b, in
 template <class T, int M, int N>
 inline void outer_sum(const RowMap<const T>& a, const RowMap<const T>& b, int samples, T* g) noexcept {
   using namespace kernel_detail;
-  constexpr int W = Vector<T>::width;
+  constexpr int W = width<T>;
   constexpr int vectors = N / W;
   constexpr int pairs = vectors / tile_vectors;
   for (int j = 0; j < pairs; ++j) outer_columns<T, M, N, tile_vectors, 0>(a, b, samples, j * tile_vectors * W, g);

@@ -14,26 +14,27 @@
 
 namespace hallucinate::train {
 
-// Shapes of layer l as the trainer sees them. Activation buffers carry zero margin rows where a
-// convolution reads past the beams (its zero padding) or a transposed convolution writes past them.
+// Shapes of layer l as the trainer sees them, from the spec's layer table. Activation buffers carry
+// zero margin rows where a convolution reads past the beams (its zero padding) or a transposed
+// convolution writes past them.
 template <class S, int l>
 struct Geometry {
+  static constexpr LayerDescription layer = S::layer(l);
   static constexpr int index = l;
-  static constexpr bool transposed = l >= S::depth;
-  static constexpr int in = S::in_channels(l);
-  static constexpr int out = S::out_channels(l);
-  static constexpr int kernel = S::kernel;
-  static constexpr int stride = S::stride;
-  static constexpr int padding = S::padding(l);
-  static constexpr int length_in = S::length_in(l);
-  static constexpr int length_out = S::length_out(l);
-  static constexpr int skip_source = S::skip_source(l);
+  static constexpr bool transposed = layer.transposed();
+  static constexpr int in = layer.in_channels;
+  static constexpr int out = layer.out_channels;
+  static constexpr int kernel = layer.kernel;
+  static constexpr int stride = layer.stride;
+  static constexpr int padding = layer.padding;
+  static constexpr int length_in = layer.length_in;
+  static constexpr int length_out = layer.length_out;
+  static constexpr int skip_source = layer.skip_source;
   static constexpr int weights = in * out * kernel;
 
   // Input margins (read by a Conv1d window at the ends).
-  static constexpr int conv_last_read = (length_out - 1) * stride + kernel - 1 - padding;
-  static constexpr int in_left = transposed ? 0 : padding;
-  static constexpr int in_right = transposed ? 0 : (conv_last_read > length_in - 1 ? conv_last_read - (length_in - 1) : 0);
+  static constexpr int in_left = transposed ? 0 : layer.margins.left;
+  static constexpr int in_right = transposed ? 0 : layer.margins.right;
   // Output margins (written by a ConvTranspose1d window at the ends, then dropped).
   static constexpr int convt_last_write = (length_in - 1) * stride + kernel - 1 - padding;
   static constexpr int out_left = transposed ? padding : 0;
@@ -50,10 +51,7 @@ struct Geometry {
                       : (static_cast<std::size_t>(k) * in + i) * out + o;
   }
   // PyTorch layout: Conv1d weight [out, in, k]; ConvTranspose1d weight [in, out, k].
-  static constexpr std::size_t torch_index(int o, int i, int k) noexcept {
-    return transposed ? (static_cast<std::size_t>(i) * out + o) * kernel + k
-                      : (static_cast<std::size_t>(o) * in + i) * kernel + k;
-  }
+  static constexpr std::size_t torch_index(int o, int i, int k) noexcept { return layer.torch_index(o, i, k); }
 };
 
 // Where each trainable tensor of layer l starts in the flat array.
@@ -65,9 +63,10 @@ struct Layout {
   static constexpr std::array<Entry, S::layers> entries() {
     std::array<Entry, S::layers> e{};
     std::size_t at = 0;
+    constexpr auto table = S::layer_table();
     for (int l = 0; l < S::layers; ++l) {
-      const std::size_t w = static_cast<std::size_t>(S::in_channels(l)) * S::out_channels(l) * S::kernel;
-      const std::size_t c = static_cast<std::size_t>(S::out_channels(l));
+      const std::size_t w = static_cast<std::size_t>(table[std::size_t(l)].weights());
+      const std::size_t c = static_cast<std::size_t>(table[std::size_t(l)].out_channels);
       e[static_cast<std::size_t>(l)] = {at, at + w, at + w + c, at + w + 2 * c};
       at += w + 3 * c;
     }
@@ -75,13 +74,14 @@ struct Layout {
   }
   static constexpr std::size_t total() {
     std::size_t at = 0;
-    for (int l = 0; l < S::layers; ++l)
-      at += static_cast<std::size_t>(S::in_channels(l)) * S::out_channels(l) * S::kernel + 3 * S::out_channels(l);
+    for (const LayerDescription& d : S::layer_table())
+      at += static_cast<std::size_t>(d.weights()) + 3 * static_cast<std::size_t>(d.out_channels);
     return at;
   }
   static constexpr std::size_t channels_offset(int l) {
     std::size_t at = 0;
-    for (int j = 0; j < l; ++j) at += static_cast<std::size_t>(S::out_channels(j));
+    constexpr auto table = S::layer_table();
+    for (int j = 0; j < l; ++j) at += static_cast<std::size_t>(table[std::size_t(j)].out_channels);
     return at;
   }
   static constexpr std::size_t channels_total() { return channels_offset(S::layers); }
@@ -110,15 +110,5 @@ struct Parameters {
   const T* mean(int l) const { return running_mean.data() + layout::channels_offset(l); }
   const T* var(int l) const { return running_var.data() + layout::channels_offset(l); }
 };
-
-template <class F, int... l>
-inline void for_each_layer(F&& f, std::integer_sequence<int, l...>) {
-  (f(std::integral_constant<int, l>{}), ...);
-}
-// Calls f(std::integral_constant<int, l>) for l = 0 .. S::layers - 1.
-template <class S, class F>
-inline void for_each_layer(F&& f) {
-  for_each_layer(f, std::make_integer_sequence<int, S::layers>{});
-}
 
 }  // namespace hallucinate::train

@@ -103,7 +103,7 @@ std::vector<TensorBytes> state_dict_tensors(const Parameters<S>& p) {
     for (int o = 0; o < G::out; ++o)
       for (int i = 0; i < G::in; ++i)
         for (int k = 0; k < G::kernel; ++k) w[G::torch_index(o, i, k)] = p.weight(l)[G::trainer_index(o, i, k)];
-    const std::uint64_t a = G::transposed ? G::in : G::out, b = G::transposed ? G::out : G::in;
+    const auto a = std::uint64_t(G::layer.torch_weight_shape(0)), b = std::uint64_t(G::layer.torch_weight_shape(1));
     const std::uint64_t c = static_cast<std::uint64_t>(G::out);
     const char* dt = detail::dtype_name<T>();
     out.push_back({conv + "weight", dt, {a, b, static_cast<std::uint64_t>(G::kernel)}, detail::raw_bytes(w.data(), w.size())});
@@ -218,7 +218,7 @@ Status read_state_dict(const io::SafetensorsView& file, Parameters<S>& p) {
     const std::string conv = "convs." + std::to_string(l) + ".", bn = "bns." + std::to_string(l) + ".";
     io::TensorInfo info;
     if (file.find(conv + "weight", info)) {
-      const std::uint64_t a = G::transposed ? G::in : G::out, b = G::transposed ? G::out : G::in;
+      const auto a = std::uint64_t(G::layer.torch_weight_shape(0)), b = std::uint64_t(G::layer.torch_weight_shape(1));
       if (info.rank != 3 || info.shape[0] != a || info.shape[1] != b || info.shape[2] != static_cast<std::uint64_t>(G::kernel)) {
         status = Status::error(StatusCode::shape_mismatch, "tensor '%sweight' has the wrong shape for this network",
                                conv.c_str());

@@ -39,7 +39,8 @@ void init_like_pytorch(Parameters<S>& p, std::uint64_t seed) {
     constexpr int l = decltype(li)::value;
     using G = Geometry<S, l>;
     Random r(seed, 0x696e6974, static_cast<std::uint64_t>(l));
-    const double bound = 1.0 / std::sqrt(static_cast<double>((G::transposed ? G::out : G::in) * G::kernel));
+    // PyTorch's default: uniform in +-1 / sqrt(fan_in), fan_in = weight.size(1) * kernel.
+    const double bound = 1.0 / std::sqrt(static_cast<double>(G::layer.torch_weight_shape(1) * G::kernel));
     for (int i = 0; i < G::weights; ++i) p.weight(l)[i] = static_cast<T>((2.0 * r.uniform() - 1.0) * bound);
     for (int o = 0; o < G::out; ++o) {
       p.bias(l)[o] = static_cast<T>((2.0 * r.uniform() - 1.0) * bound);
