@@ -7,6 +7,7 @@
 #include <hallucinate/network.hpp>
 
 #include "model.hpp"
+#include "table1.hpp"
 
 namespace hallucinate::cli {
 
@@ -38,15 +39,13 @@ class ModelImpl final : public Model {
   typename Net::Workspace ws_net_{};
 };
 
-// The four gammas of Table I for one (N, skip) family.
+// The Table I gammas for one (N, skip) family; nullptr for any other gamma.
 template <template <class> class SpecOf>
 std::unique_ptr<Model> make_family(ModelShape shape) {
-  const int n = shape.gamma_num, d = shape.gamma_den;
-  if (n == 1 && d == 2) return std::make_unique<ModelImpl<SpecOf<std::ratio<1, 2>>>>(shape);
-  if (n == 1 && d == 1) return std::make_unique<ModelImpl<SpecOf<std::ratio<1>>>>(shape);
-  if (n == 2 && d == 1) return std::make_unique<ModelImpl<SpecOf<std::ratio<2>>>>(shape);
-  if (n == 4 && d == 1) return std::make_unique<ModelImpl<SpecOf<std::ratio<4>>>>(shape);
-  return nullptr;
+  std::unique_ptr<Model> model;
+  with_table1_gamma(shape.gamma_num, shape.gamma_den,
+                    [&](auto gamma) { model = std::make_unique<ModelImpl<SpecOf<decltype(gamma)>>>(shape); });
+  return model;
 }
 
 }  // namespace hallucinate::cli

@@ -4,7 +4,7 @@
 namespace hallucinate::cli {
 
 template <class Gamma>
-using authors_add_spec = AuthorsSpec<Skip::add, Gamma, float>;
+using authors_add_spec = Table1Spec<126, Skip::add, Gamma>;
 
 std::unique_ptr<Model> make_authors_add(int gamma_num, int gamma_den) {
   return make_family<authors_add_spec>(ModelShape{126, Skip::add, gamma_num, gamma_den});

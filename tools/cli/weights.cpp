@@ -12,6 +12,8 @@
 #include <hallucinate/io/metadata.hpp>
 #include <hallucinate/io/safetensors.hpp>
 
+#include "table1.hpp"
+
 #ifndef HALLUCINATE_SOURCE_WEIGHTS
 #define HALLUCINATE_SOURCE_WEIGHTS "weights/default.safetensors"
 #endif
@@ -29,21 +31,14 @@ std::unique_ptr<Model> make_model(const ModelShape& shape, std::string& error) {
                                                       : make_authors_none(shape.gamma_num, shape.gamma_den);
   else if (shape.beams == 128) m = shape.skip == Skip::add ? make_paper_add(shape.gamma_num, shape.gamma_den)
                                                            : make_paper_none(shape.gamma_num, shape.gamma_den);
-  if (!m) error = "no compiled network for " + describe(shape) + " (Table I: 126 or 128 beams, skip add|none, gamma 1/2, 1, 2 or 4)";
+  if (!m) error = "no compiled network for " + describe(shape) + " (Table I: 126 or 128 beams, skip add|none, gamma " + table1_gammas_text + ")";
   return m;
 }
 
 bool parse_gamma(const std::string& text, int& num, int& den) {
   double g = 0;
   if (!io::detail::parse_ratio(text, g)) return false;
-  static constexpr int table[][2] = {{1, 2}, {1, 1}, {2, 1}, {4, 1}};
-  for (const auto& r : table) {
-    if (std::fabs(g - double(r[0]) / r[1]) < 1e-9) {
-      num = r[0], den = r[1];
-      return true;
-    }
-  }
-  return false;
+  return table1_gamma_of(g, num, den);
 }
 
 namespace {

@@ -14,7 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <hallucinate/io/metadata.hpp>
 #include <hallucinate/spec.hpp>
+
+#include "../cli/table1.hpp"
 
 namespace hallucinate::cli {
 
@@ -76,36 +79,27 @@ inline bool file_exists(const std::string& path) {
   return f != nullptr;
 }
 
-struct AuthorsShape {
-  template <Skip s, class g>
-  using at = AuthorsSpec<s, g, float>;
-};
-struct PaperShape {
-  template <Skip s, class g>
-  using at = PaperSpec<s, g, float>;
-};
-
-// Calls f.template operator()<Spec>() for the float spec with these settings (the authors' N = 126
-// shape or the paper's N = 128), or throws a Failure naming what is not supported.
+// Calls f(Spec{}) for the float Table I spec with these settings (the authors' N = 126 shape, or the
+// paper's N = 128 where built in), or throws a Failure naming what is not supported.
 template <class F>
 void with_spec(int beams, const std::string& skip, const std::string& gamma, F&& f) {
   if (skip != "add" && skip != "none") throw Failure("skip must be 'add' or 'none', not '" + skip + "'", 2);
   const bool add = skip == "add";
-  auto by_gamma = [&](auto shape) {
-    using Shape = decltype(shape);
-    if (gamma == "2") return add ? f(typename Shape::template at<Skip::add, std::ratio<2>>{})
-                                 : f(typename Shape::template at<Skip::none, std::ratio<2>>{});
-    if (gamma == "1/2" || gamma == "0.5") return add ? f(typename Shape::template at<Skip::add, std::ratio<1, 2>>{})
-                                                     : f(typename Shape::template at<Skip::none, std::ratio<1, 2>>{});
-    if (gamma == "1") return add ? f(typename Shape::template at<Skip::add, std::ratio<1>>{})
-                                 : f(typename Shape::template at<Skip::none, std::ratio<1>>{});
-    if (gamma == "4") return add ? f(typename Shape::template at<Skip::add, std::ratio<4>>{})
-                                 : f(typename Shape::template at<Skip::none, std::ratio<4>>{});
-    throw Failure("gamma must be 1/2, 1, 2 or 4 (Table I), not '" + gamma + "'", 2);
+  auto with_beams = [&](auto n) {
+    constexpr int N = decltype(n)::value;
+    double g = 0;
+    int num = 0, den = 0;
+    if (!io::detail::parse_ratio(gamma, g) || !table1_gamma_of(g, num, den))
+      throw Failure(std::string("gamma must be ") + table1_gammas_text + " (Table I), not '" + gamma + "'", 2);
+    with_table1_gamma(num, den, [&](auto ratio) {
+      using G = decltype(ratio);
+      if (add) f(Table1Spec<N, Skip::add, G>{});
+      else f(Table1Spec<N, Skip::none, G>{});
+    });
   };
-  if (beams == 126) return by_gamma(AuthorsShape{});
+  if (beams == 126) return with_beams(std::integral_constant<int, 126>{});
 #ifdef HALLUCINATE_TRAIN_PAPER_SHAPE
-  if (beams == 128) return by_gamma(PaperShape{});
+  if (beams == 128) return with_beams(std::integral_constant<int, 128>{});
 #endif
   throw Failure("the data has " + std::to_string(beams) + " beams; this program is built for the authors' 126", 1);
 }
