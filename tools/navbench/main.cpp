@@ -58,8 +58,27 @@ Tally sum(const std::vector<Tally>& per_case, const std::vector<Case>& cases, bo
   return t;
 }
 
+// One line per row and geometry: each figure for the seen and the held-out styles side by side.
+std::string summary(const std::vector<Row>& rows, const std::vector<Case>& cases, const Results& results) {
+  std::ostringstream o;
+  o << "#### Summary: seen styles / held-out styles\n\n"
+    << "| row | scan | collisions, blocked | false blocks | near miss | near phantom |\n"
+    << "| --- | --- | ---: | ---: | ---: | ---: |\n";
+  for (std::size_t g = 0; g < geometries; ++g)
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const Tally a = sum(results[r][g], cases, false, nullptr), b = sum(results[r][g], cases, true, nullptr);
+      o << "| " << rows[r].name << " | " << geometry_beams[g] << " beams | " << pct(a.blocked_collisions, a.blocked) << " / "
+        << pct(b.blocked_collisions, b.blocked) << " | " << pct(a.false_blocks, a.reachable) << " / " << pct(b.false_blocks, b.reachable)
+        << " | " << frac(a.beams.missed, a.beams.hidden) << " / " << frac(b.beams.missed, b.beams.hidden) << " | "
+        << frac(a.beams.phantoms, a.beams.right) << " / " << frac(b.beams.phantoms, b.beams.right) << " |\n";
+    }
+  o << "\n";
+  return o.str();
+}
+
 std::string tables(const std::vector<Row>& rows, const std::vector<Case>& cases, const Results& results) {
   std::ostringstream o;
+  o << summary(rows, cases, results);
   for (std::size_t g = 0; g < geometries; ++g) {
     for (bool held_out : {false, true}) {
       const Tally all = sum(results[0][g], cases, held_out, nullptr);

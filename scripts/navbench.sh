@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The navigation benchmark (docs/navigation.md), from a fresh Debian 12 machine: installs packages,
+# builds the programs, runs hallucinate-navbench on the raw laser, the ground truth, the shipped model,
+# the paper's configuration and every weights file given as an argument, then the RMSLE of the same
+# models on the simulator's test split and on the held-out splits (tools/sim/recipes/held_out.recipe).
+# Writes out/navbench/results.md, the scenario files and one drawing per family; prints the tables.
+#   usage: bash scripts/navbench.sh [WEIGHTS.safetensors ...]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+bash "$root/scripts/install-deps.sh"
+build=${HALLUCINATE_NAVBENCH_BUILD_DIR:-$root/build/navbench}
+out=${HALLUCINATE_NAVBENCH_OUT:-$root/out/navbench}
+jobs=$(nproc)
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$build" -j"$jobs" --target hallucinate-navbench hallucinate-sim hallucinate-eval
+build=$(cd "$build" && pwd)
+rm -rf "$out"
+mkdir -p "$out"
+start=$SECONDS
+extra=()
+for w in "$@"; do extra+=(--weights "$(realpath "$w")"); done
+"$build/tools/navbench/hallucinate-navbench" "${extra[@]}" --markdown "$out/results.md" \
+  --scenarios "$out/scenarios" --draw "$out/drawings"
+# RMSLE on the paper's terms beside it: the default recipe's unseen test scenes and the held-out splits.
+sim=$build/tools/sim/hallucinate-sim
+"$sim" generate --recipe "$root/tools/sim/recipes/default.recipe" --split test --out "$out/data/default" --quiet
+"$sim" generate --recipe "$root/tools/sim/recipes/held_out.recipe" --out "$out/data/held_out" --quiet
+models=("$root/weights/default.safetensors" "$root/weights/paper_config0.safetensors" "$@")
+{
+  echo
+  echo "#### RMSLE on the simulator's splits (hallucinate-eval; raw laser = predict y = x)"
+  echo
+  echo "| model | test (default recipe) | held-out styles | held-out layout |"
+  echo "| --- | ---: | ---: | ---: |"
+  baseline=""
+  for m in "${models[@]}"; do
+    a=$("$build/tools/train/hallucinate-eval" --weights "$m" --data "$out/data/default" --split test)
+    b=$("$build/tools/train/hallucinate-eval" --weights "$m" --data "$out/data/held_out" --split test_held_out_styles --split test_held_out_layout)
+    echo "| $(basename "$m") | $(echo "$a" | awk '{print $6}') | $(echo "$b" | awk 'NR==1{print $6}') | $(echo "$b" | awk 'NR==2{print $6}') |"
+    baseline="| raw laser | $(echo "$a" | awk '{print $8}') | $(echo "$b" | awk 'NR==1{print $8}') | $(echo "$b" | awk 'NR==2{print $8}') |"
+  done
+  echo "$baseline"
+} | tee -a "$out/results.md"
+rm -rf "$out/data"
+echo
+echo "navbench: $((SECONDS - start)) s after the build; tables in $out/results.md, drawings in $out/drawings/"
