@@ -19,6 +19,9 @@ mkdir -p "$out"
 start=$SECONDS
 extra=()
 for w in "$@"; do extra+=(--weights "$(realpath "$w")"); done
+# The real CARMEN logs of ../shared, when this checkout has them beside it (no ground truth there).
+logs=$root/../shared/data/real-scans
+[ -d "$logs" ] && extra+=(--real-logs "$logs") || echo "navbench: no real logs in $logs; that table is skipped"
 "$build/tools/navbench/hallucinate-navbench" "${extra[@]}" --markdown "$out/results.md" \
   --scenarios "$out/scenarios" --draw "$out/drawings"
 # RMSLE on the paper's terms beside it: the default recipe's unseen test scenes and the held-out splits.

@@ -15,6 +15,7 @@
 #include <hallucinate_sim/output_files.hpp>
 
 #include "evaluate.hpp"
+#include "real_logs.hpp"
 #include "weights.hpp"
 
 using namespace hallucinate;
@@ -25,12 +26,15 @@ namespace {
 const char* usage =
     "usage: hallucinate-navbench [--weights FILE [--name NAME]]... [--no-default-models] [--seed N]\n"
     "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
+    "                            [--real-logs DIR]\n"
     "Rows: the raw laser, the ground truth, the shipped model and the paper's configuration\n"
     "(weights/paper_config0.safetensors), then every --weights FILE (named NAME or by the file).\n"
     "--per-family N draws N scenarios of every family and style (default: 40 / 64 seen blocked / free,\n"
     "30 / 50 held out). --markdown FILE also writes the tables there; --scenarios DIR writes the scenarios\n"
     "(scans, robot poses, goals, true footprints) into DIR; --draw DIR draws the first scenario of every\n"
-    "family and style, planned on the raw laser and on the first model's output, as DIR/FAMILY_BEAMS.svg.\n";
+    "family and style, planned on the raw laser and on the first model's output, as DIR/FAMILY_BEAMS.svg.\n"
+    "--real-logs DIR: every model on the CARMEN logs in DIR (aces, csail, freiburg-101, orebro .log.gz):\n"
+    "how many of the laser's beams the output pulls in, by range (no ground truth there).\n";
 
 std::string pct(int num, int den) {
   if (den == 0) return "-";
@@ -123,6 +127,48 @@ std::string tables(const std::vector<Row>& rows, const std::vector<Case>& cases,
   return o.str();
 }
 
+// Each model row on every known CARMEN log found in `dir`: the share of the validly read beams that
+// the fused output pulls in by more than each margin, by the laser's range.
+std::string real_log_table(std::vector<Row>& rows, const std::string& dir) {
+  std::ostringstream o;
+  o << "#### Real logs, no ground truth: the share of the laser's valid beams pulled in by more than";
+  for (std::size_t m = 0; m < pull_margins.size(); ++m) o << (m ? " / " : " ") << pull_margins[m];
+  o << " m, by the laser's range\n\n| log | row | scans |";
+  for (std::size_t b = 0; b + 1 < pull_band_edges.size(); ++b) {
+    o << " " << pull_band_edges[b];
+    if (b + 2 < pull_band_edges.size()) o << "-" << pull_band_edges[b + 1] << " m |";
+    else o << " m and beyond |";
+  }
+  o << "\n| --- | --- | ---: |";
+  for (std::size_t b = 0; b + 1 < pull_band_edges.size(); ++b) o << " ---: |";
+  o << "\n";
+  int found = 0;
+  for (const formats::CarmenLog& log : formats::carmen_logs) {
+    const std::string path = dir + "/" + log.name + ".log.gz";
+    if (!std::ifstream(path).good()) continue;
+    ++found;
+    for (Row& r : rows) {
+      if (r.kind != Row::Kind::model) continue;
+      PullTally t;
+      std::string error;
+      if (!pull_in(*r.model, path, t, error)) throw std::runtime_error(error);
+      o << "| " << log.name << " | " << r.name << " | " << t.scans << " |";
+      for (std::size_t b = 0; b + 1 < pull_band_edges.size(); ++b) {
+        o << " ";
+        for (std::size_t m = 0; m < pull_margins.size(); ++m) {
+          char cell[32];
+          std::snprintf(cell, sizeof cell, "%s%.1f", m ? " / " : "", t.beams[b] ? 100.0 * double(t.pulled[b][m]) / double(t.beams[b]) : 0.0);
+          o << cell;
+        }
+        o << " % |";
+      }
+      o << "\n";
+    }
+  }
+  if (found == 0) return "(no CARMEN logs in " + dir + ": the real-log table is skipped)\n";
+  return o.str() + "\n";
+}
+
 // The first scenario of every family and style in both geometries: the plan on the raw laser beside
 // the plan on the first model row's output (the planner figure's two panels).
 void draw(const std::string& dir, std::vector<Row>& rows, const std::vector<Case>& cases) {
@@ -211,7 +257,7 @@ int run(int argc, char** argv) {
   bool defaults = true;
   std::uint64_t seed = 2026;
   int per_family = 0;
-  std::string markdown, scenarios, drawings;
+  std::string markdown, scenarios, drawings, logs;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -247,6 +293,8 @@ int run(int argc, char** argv) {
       scenarios = value("a folder");
     } else if (a == "--draw") {
       drawings = value("a folder");
+    } else if (a == "--real-logs") {
+      logs = value("a folder");
     } else {
       throw std::runtime_error("unknown argument '" + a + "' (see --help)");
     }
@@ -285,7 +333,8 @@ int run(int argc, char** argv) {
        << why.path_not_free << " path not free, " << why.truth_collides << " truth collides, " << why.truth_unreached
        << " truth unreached); " << rows.size() << " rows evaluated in " << std::chrono::duration<double>(t2 - t1).count()
        << " s\n\n";
-  const std::string text = tables(rows, cases, results);
+  std::string text = tables(rows, cases, results);
+  if (!logs.empty()) text += real_log_table(rows, logs);
   std::fputs(head.str().c_str(), stdout);
   std::fputs(text.c_str(), stdout);
   if (!markdown.empty()) {
