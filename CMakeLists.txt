@@ -11,6 +11,8 @@ option(HALLUCINATE_BUILD_TESTS "Build the test suite" ${_hl_top})
 option(HALLUCINATE_BUILD_EXAMPLES "Build the examples" ${_hl_top})
 option(HALLUCINATE_BUILD_TOOLS "Build the tools (simulator, CLI, converters)" ${_hl_top})
 option(HALLUCINATE_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+# The Python module (tools/python/): built when pybind11 is found (Debian: pybind11-dev python3-pybind11).
+option(HALLUCINATE_BUILD_PYTHON "Build the Python module hallucinate" ${_hl_top})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(GNUInstallDirs)

@@ -1,0 +1,20 @@
+# The Python module (tools/python/): each test_*.py is one ctest entry, run by Debian's interpreter
+# with the build tree's package first on its path. Skips without the module (no pybind11).
+if(TARGET hallucinate_python AND TARGET hallucinate_cli)
+  file(GLOB _hl_py_tests ${CMAKE_CURRENT_LIST_DIR}/test_*.py)
+  set(_hl_py_env
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_LIST_DIR}:${PROJECT_SOURCE_DIR}/python"
+    "HALLUCINATE_GOLDEN_DIR=${HALLUCINATE_GOLDEN_DIR}"
+    "HALLUCINATE_CLI=$<TARGET_FILE:hallucinate_cli>"
+    "HALLUCINATE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "HALLUCINATE_SHARED_DIR=${HALLUCINATE_SHARED_DIR}"
+    "PYTHONDONTWRITEBYTECODE=1")
+  if(TARGET hallucinate-sim)
+    list(APPEND _hl_py_env "HALLUCINATE_SIM=$<TARGET_FILE:hallucinate-sim>")
+  endif()
+  foreach(_t ${_hl_py_tests})
+    get_filename_component(_n ${_t} NAME_WE)
+    add_test(NAME python_${_n} COMMAND ${HALLUCINATE_PYTHON} ${_t})
+    set_tests_properties(python_${_n} PROPERTIES ENVIRONMENT "${_hl_py_env}" SKIP_RETURN_CODE 77)
+  endforeach()
+endif()

@@ -1,0 +1,301 @@
+// hallucinate._core: the CLI's run-time models (every Table I spec, chosen by the weights file) and
+// the scan front end, on numpy arrays without copies. The Python package (python/hallucinate/)
+// re-exports these and adds the pure-Python parts (bags, simulator, evaluation).
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <hallucinate/formats/carmen.hpp>
+
+#include "arrays.hpp"
+#include "instances.hpp"
+#include "weights.hpp"
+
+namespace hallucinate::python {
+namespace {
+
+[[noreturn]] void raise_os_error(int error, const std::string& path) {
+  errno = error;
+  PyErr_SetFromErrnoWithFilename(PyExc_OSError, path.c_str());
+  throw py::error_already_set();
+}
+
+std::vector<unsigned char> read_bytes(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) raise_os_error(errno, path);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || S_ISDIR(st.st_mode)) {
+    const int e = S_ISDIR(st.st_mode) ? EISDIR : errno;
+    ::close(fd);
+    raise_os_error(e, path);
+  }
+  std::vector<unsigned char> bytes;
+  unsigned char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int e = errno;
+      ::close(fd);
+      raise_os_error(e, path);
+    }
+    bytes.insert(bytes.end(), buf, buf + n);
+  }
+  ::close(fd);
+  return bytes;
+}
+
+std::string gamma_text(const cli::ModelShape& s) {
+  return std::to_string(s.gamma_num) + (s.gamma_den == 1 ? "" : "/" + std::to_string(s.gamma_den));
+}
+
+// A loaded weights file: the spec it chose and its window network.
+class Model {
+ public:
+  explicit Model(std::shared_ptr<Instances> pool) : pool_(std::move(pool)) {}
+
+  const Weights& weights() const { return pool_->weights(); }
+  int beams() const { return weights().shape.beams; }
+
+  // The network on rows of beams() scaled values; `scale` 0: the network's [0, 1] interface,
+  // otherwise metres (x * (1 / s) in, y * s out, the same operations as Network::hallucinate).
+  py::array run(py::handle x, py::handle out, bool metres, const char* name) {
+    Rows r = checked_rows(x, out, beams(), name);
+    Instances::Lease m = pool_->acquire();
+    const int n = beams();
+    const float s = static_cast<float>(weights().max_range);
+    {
+      py::gil_scoped_release unlocked;
+      float scaled[256];
+      for (py::ssize_t row = 0; row < r.count; ++row) {
+        const float* in = r.in + row * n;
+        float* o = r.out + row * n;
+        if (metres) {
+          const float inv = 1.0f / s;
+          for (int k = 0; k < n; ++k) scaled[k] = in[k] * inv;
+          m->infer(scaled, o);
+          for (int k = 0; k < n; ++k) o[k] *= s;
+        } else {
+          m->infer(in, o);
+        }
+      }
+    }
+    return r.result;
+  }
+
+  const std::shared_ptr<Instances>& pool() const { return pool_; }
+
+ private:
+  std::shared_ptr<Instances> pool_;
+};
+
+Model load(const std::string& path, py::object beams, py::object skip, py::object gamma) {
+  cli::ShapeFlags flags;
+  if (!beams.is_none()) flags.beams = beams.cast<int>();
+  if (!skip.is_none()) {
+    const std::string s = py::str(skip);
+    if (s != "add" && s != "none") throw py::value_error("skip = '" + s + "': expected 'add' or 'none'");
+    flags.skip = s == "add" ? Skip::add : Skip::none;
+  }
+  if (!gamma.is_none()) flags.gamma = std::string(py::str(gamma));
+  auto w = std::make_shared<Weights>();
+  w->path = path;
+  w->bytes = read_bytes(path);  // OSError (FileNotFoundError, IsADirectoryError, ...) with the path
+  std::string error;
+  std::unique_ptr<cli::Model> m;
+  {
+    py::gil_scoped_release unlocked;
+    m = cli::load_model(path, flags, error);
+  }
+  if (!m) throw py::value_error(error);
+  w->shape = m->shape();
+  w->max_range = m->max_range();
+  return Model(std::make_shared<Instances>(w, std::move(m), std::nullopt));
+}
+
+template <class E>
+E choose(const std::string& what, const std::string& value, std::initializer_list<std::pair<const char*, E>> names) {
+  std::string expected;
+  for (const auto& [name, e] : names) {
+    if (value == name) return e;
+    expected += (expected.empty() ? "'" : ", '") + std::string(name) + "'";
+  }
+  throw py::value_error(what + " = '" + value + "': expected one of " + expected);
+}
+
+struct ReportCounts {
+  int valid = 0, too_far = 0, too_close = 0, invalid = 0, sentinel = 0, closer = 0;
+  void add(const scan::Report& r) {
+    valid += r.input.valid, too_far += r.input.too_far, too_close += r.input.too_close;
+    invalid += r.input.invalid, sentinel += r.input.sentinel, closer += r.closer;
+  }
+};
+
+// The scan front end for one laser geometry (sector, or a 360 degree ring).
+class Hallucinator {
+ public:
+  Hallucinator(const Model& model, float angle_min, float angle_increment, int count, float range_min,
+               float range_max, py::object angle_max, const std::string& sanitising, py::object no_return_at,
+               float sentinel_tolerance, const std::string& nan, const std::string& below_range_min,
+               const std::string& fusion, const std::string& invalid_beams, int overlap, bool align_windows,
+               bool ring, double ring_start, const std::string& unseen, float horizon)
+      : model_(model) {
+    Setup setup;
+    scan::ScanGeometry& g = setup.geometry;
+    g.angle_min = angle_min;
+    g.angle_increment = angle_increment;
+    g.count = count;
+    g.range_min = range_min;
+    g.range_max = range_max;
+    g.angle_max = angle_max.is_none() ? static_cast<float>(g.angle(count - 1)) : angle_max.cast<float>();
+    scan::Options& o = setup.options;
+    o.sanitising = choose<scan::Sanitising>("sanitising", sanitising,
+                                            {{"rep117", scan::Sanitising::rep117()},
+                                             {"authors_training", scan::Sanitising::authors_training()}});
+    using scan::Reading;
+    o.sanitising.nan = choose<Reading>("nan", nan, {{"no_return", Reading::no_return}, {"too_close", Reading::too_close}});
+    o.sanitising.below_range_min = choose<Reading>(
+        "below_range_min", below_range_min, {{"too_close", Reading::too_close}, {"no_return", Reading::no_return}});
+    if (!no_return_at.is_none())
+      for (py::handle v : no_return_at) o.sanitising.no_return_at(v.cast<float>());
+    o.sanitising.sentinel_tolerance = sentinel_tolerance;
+    o.fusion = choose<scan::Fusion>("fusion", fusion,
+                                    {{"conservative", scan::Fusion::conservative}, {"raw", scan::Fusion::raw}});
+    o.invalid_beams = choose<scan::InvalidBeams>(
+        "invalid_beams", invalid_beams, {{"keep_input", scan::InvalidBeams::keep_input}, {"finite", scan::InvalidBeams::finite}});
+    o.overlap = overlap;
+    o.align_windows = align_windows;
+    o.ring = ring;
+    o.ring_start = ring_start;
+    o.unseen = choose<Reading>("unseen", unseen, {{"no_return", Reading::no_return}, {"too_close", Reading::too_close}});
+    o.horizon = horizon;
+
+    std::string error;
+    std::unique_ptr<cli::Model> m = cli::make_model(model.weights().shape, error);
+    if (!m) throw py::value_error(error);
+    if (Status s = m->load(model.weights().bytes.data(), model.weights().bytes.size()); !s)
+      throw std::runtime_error(std::string("hallucinate: reloading the weights failed: ") + s.message());
+    if (Status s = m->configure(setup.geometry, setup.options); !s) throw py::value_error(s.message());
+    pool_ = std::make_shared<Instances>(model.pool()->shared_weights(), std::move(m), setup);
+  }
+
+  int count() const { return pool_->setup()->geometry.count; }
+  const scan::ScanGeometry& geometry() const { return pool_->setup()->geometry; }
+  const scan::Options& options() const { return pool_->setup()->options; }
+  const Model& model() const { return model_; }
+
+  py::tuple process(py::handle ranges, py::handle out) {
+    Rows r = checked_rows(ranges, out, count(), "ranges");
+    ReportCounts total;
+    Instances::Lease m = pool_->acquire();
+    {
+      py::gil_scoped_release unlocked;
+      for (py::ssize_t row = 0; row < r.count; ++row)
+        total.add(m->process(r.in + row * count(), r.out + row * count()));
+    }
+    return py::make_tuple(r.result, total);
+  }
+
+ private:
+  Model model_;
+  std::shared_ptr<Instances> pool_;
+};
+
+const char* reading_name(scan::Reading r) { return r == scan::Reading::no_return ? "no_return" : "too_close"; }
+
+}  // namespace
+}  // namespace hallucinate::python
+
+PYBIND11_MODULE(_core, m) {
+  namespace py = pybind11;
+  using namespace hallucinate::python;
+  using hallucinate::scan::ScanGeometry;
+  m.doc() = "The compiled core of hallucinate: weights files, the network, the LaserScan front end.";
+
+  py::class_<ReportCounts>(m, "Report", "What one process() call saw: input beams by state, and how many "
+                                        "output beams came out nearer than their reading.")
+      .def_readonly("valid", &ReportCounts::valid)
+      .def_readonly("too_far", &ReportCounts::too_far, "+inf, or at or beyond range_max")
+      .def_readonly("too_close", &ReportCounts::too_close, "-inf, or below range_min")
+      .def_readonly("invalid", &ReportCounts::invalid, "NaN")
+      .def_readonly("sentinel", &ReportCounts::sentinel, "a driver's no-return code (no_return_at)")
+      .def_readonly("closer", &ReportCounts::closer, "output beams nearer than the input said: hallucinated obstacles")
+      .def("__repr__", [](const ReportCounts& r) {
+        return "Report(valid=" + std::to_string(r.valid) + ", too_far=" + std::to_string(r.too_far) +
+               ", too_close=" + std::to_string(r.too_close) + ", invalid=" + std::to_string(r.invalid) +
+               ", sentinel=" + std::to_string(r.sentinel) + ", closer=" + std::to_string(r.closer) + ")";
+      });
+
+  py::class_<Model>(m, "Model",
+                    "A loaded weights file and the compiled network its spec chose (hallucinate.load).\n"
+                    "Safe to share between threads: a call that finds the network busy gets its own copy.")
+      .def_property_readonly("beams", &Model::beams, "N: beams per window, input and output length")
+      .def_property_readonly("skip", [](const Model& x) { return x.weights().shape.skip == hallucinate::Skip::add ? "add" : "none"; },
+                             "'add' (skip connections) or 'none'")
+      .def_property_readonly("gamma", [](const Model& x) { return gamma_text(x.weights().shape); },
+                             "the head's exponent as Table I writes it: '1/2', '1', '2' or '4'")
+      .def_property_readonly("max_range", [](const Model& x) { return x.weights().max_range; },
+                             "s [m]: ranges are divided by it on the way in, multiplied on the way out")
+      .def_property_readonly("path", [](const Model& x) { return x.weights().path; })
+      .def_property_readonly("spec", [](const Model& x) { return hallucinate::cli::describe(x.weights().shape); },
+                             "'126 beams, skip add, gamma 2'")
+      .def("infer", [](Model& x, py::handle scaled, py::handle out) { return x.run(scaled, out, false, "scaled"); },
+           py::arg("scaled"), py::arg("out") = py::none(),
+           "The network's own interface: float32 [N] or [scans, N] of range / max_range in [0, 1], the same\n"
+           "shape out (written into `out` if given, which may be `scaled` itself). NaN counts as 1 (no\n"
+           "return), values are clamped to [0, 1]. The GIL is released while it computes.")
+      .def("hallucinate", [](Model& x, py::handle ranges, py::handle out) { return x.run(ranges, out, true, "ranges"); },
+           py::arg("ranges"), py::arg("out") = py::none(),
+           "Metres in, metres out: float32 [N] or [scans, N] beams at the training resolution (0.5 deg);\n"
+           "each row is one window. The same numbers as Network::hallucinate in C++.")
+      .def("__repr__", [](const Model& x) {
+        return "<hallucinate.Model " + hallucinate::cli::describe(x.weights().shape) + ", max_range " +
+               std::to_string(x.weights().max_range) + " m, '" + x.weights().path + "'>";
+      });
+
+  m.def("load", &load, py::arg("path"), py::kw_only(), py::arg("beams") = py::none(), py::arg("skip") = py::none(),
+        py::arg("gamma") = py::none(),
+        "Loads a .safetensors weights file, as the CLI does: the spec comes from its metadata, or from\n"
+        "beams (126 | 128), skip ('add' | 'none') and gamma ('1/2', 1, 2, 4) for a bare state_dict.\n"
+        "Raises OSError if the file cannot be read, ValueError if it is not weights the CLI accepts.");
+
+  py::class_<Hallucinator>(m, "Hallucinator",
+                           "The LaserScan front end for one laser geometry: sanitising, resampling to the model's\n"
+                           "0.5 deg, blended windows, fusion. process() maps `count` ranges to `count` ranges of\n"
+                           "the same angles. Raises ValueError for a geometry or option it cannot serve.")
+      .def(py::init<const Model&, float, float, int, float, float, py::object, const std::string&, py::object, float,
+                    const std::string&, const std::string&, const std::string&, const std::string&, int, bool, bool,
+                    double, const std::string&, float>(),
+           py::arg("model"), py::kw_only(), py::arg("angle_min"), py::arg("angle_increment"), py::arg("count"),
+           py::arg("range_min"), py::arg("range_max"), py::arg("angle_max") = py::none(),
+           py::arg("sanitising") = "rep117", py::arg("no_return_at") = py::none(),
+           py::arg("sentinel_tolerance") = 5e-4f, py::arg("nan") = "no_return", py::arg("below_range_min") = "too_close",
+           py::arg("fusion") = "conservative", py::arg("invalid_beams") = "keep_input", py::arg("overlap") = -1,
+           py::arg("align_windows") = true, py::arg("ring") = false, py::arg("ring_start") = -M_PI,
+           py::arg("unseen") = "no_return", py::arg("horizon") = 0.0f)
+      .def_property_readonly("count", &Hallucinator::count, "beams per scan, in and out")
+      .def_property_readonly("model", &Hallucinator::model)
+      .def_property_readonly("angle_min", [](const Hallucinator& h) { return h.geometry().angle_min; })
+      .def_property_readonly("angle_max", [](const Hallucinator& h) { return h.geometry().angle_max; })
+      .def_property_readonly("angle_increment", [](const Hallucinator& h) { return h.geometry().angle_increment; })
+      .def_property_readonly("range_min", [](const Hallucinator& h) { return h.geometry().range_min; })
+      .def_property_readonly("range_max", [](const Hallucinator& h) { return h.geometry().range_max; })
+      .def_property_readonly("fusion", [](const Hallucinator& h) {
+        return h.options().fusion == hallucinate::scan::Fusion::raw ? "raw" : "conservative"; })
+      .def_property_readonly("nan", [](const Hallucinator& h) { return reading_name(h.options().sanitising.nan); })
+      .def("_process", &Hallucinator::process, py::arg("ranges"), py::arg("out") = py::none());
+
+  py::dict logs;
+  for (const auto& log : hallucinate::formats::carmen_logs) {
+    py::list sentinels;
+    for (int i = 0; i < log.sentinel_count; ++i) sentinels.append(log.sentinels[static_cast<std::size_t>(i)]);
+    logs[log.name] = py::make_tuple(log.range_max, py::tuple(sentinels));
+  }
+  m.attr("carmen_logs") = logs;
+}
