@@ -17,6 +17,8 @@ endif()
 set(HALLUCINATE_PYTHON_PACKAGE ${CMAKE_BINARY_DIR}/python/hallucinate)
 pybind11_add_module(hallucinate_python module.cpp)
 target_link_libraries(hallucinate_python PRIVATE hallucinate_runtime hallucinate_warnings)
+target_compile_definitions(hallucinate_python PRIVATE
+  HALLUCINATE_SOURCE_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/default.safetensors")
 set_target_properties(hallucinate_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${HALLUCINATE_PYTHON_PACKAGE})
 

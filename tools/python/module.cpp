@@ -298,4 +298,6 @@ PYBIND11_MODULE(_core, m) {
     logs[log.name] = py::make_tuple(log.range_max, py::tuple(sentinels));
   }
   m.attr("carmen_logs") = logs;
+  // The source tree's shipped model (hallucinate.weights.default_weights() looks elsewhere first).
+  m.attr("source_weights") = HALLUCINATE_SOURCE_WEIGHTS;
 }
