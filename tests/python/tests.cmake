@@ -9,6 +9,9 @@ if(TARGET hallucinate_python AND TARGET hallucinate_cli)
     "HALLUCINATE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "HALLUCINATE_SHARED_DIR=${HALLUCINATE_SHARED_DIR}"
     "PYTHONDONTWRITEBYTECODE=1")
+  if(TARGET hallucinate_node)  # built when libroscpp-dev is installed (scripts/stages/50-ros.sh)
+    list(APPEND _hl_py_env "HALLUCINATE_ROS_NODE=$<TARGET_FILE:hallucinate_node>")
+  endif()
   if(TARGET hallucinate-sim)
     list(APPEND _hl_py_env "HALLUCINATE_SIM=$<TARGET_FILE:hallucinate-sim>")
   endif()
