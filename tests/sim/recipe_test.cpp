@@ -93,3 +93,23 @@ TEST_CASE("the default recipe: train >= 30000, test >= 10000, and the named hard
   CHECK(r.truth.eps == 0.05);
   CHECK(r.truth.robot_height == 1.5);
 }
+
+TEST_CASE("named sensors: start from [sensor], keep its grid, and a split names one") {
+  std::istringstream in(
+      "[sensor]\nbeams = 126\nlaser_height = 0.21\n[sensor coarse]\nlaser_increment_deg = 1\nlaser_height = 0.3\n"
+      "[split a]\nsensor = coarse\nscenes = 1\nscans_per_scene = 1\n[split b]\nscenes = 1\nscans_per_scene = 1\n");
+  const Recipe r = parse_recipe(in, "r.recipe");
+  REQUIRE(r.lasers.count("coarse"));
+  CHECK(r.lasers.at("coarse").beams == 126);
+  CHECK(r.lasers.at("coarse").height == doctest::Approx(0.3));
+  CHECK(r.lasers.at("coarse").laser_increment == doctest::Approx(pi / 180));
+  CHECK(r.laser.laser_increment == 0);
+  CHECK(r.splits[0].sensor == "coarse");
+  CHECK(r.splits[1].sensor.empty());
+  CHECK(error_of("[sensor x]\nbeams = 128\n" + std::string(split)) ==
+        "r.recipe:1: [sensor x] must keep the model grid of [sensor] (beams, angle_increment_deg); give the laser's own "
+        "spacing as laser_increment_deg");
+  CHECK(error_of("[split s]\nsensor = nope\nscenes = 1\nscans_per_scene = 1\n") ==
+        "r.recipe:2: unknown sensor 'nope' (define [sensor nope] above)");
+  CHECK(error_of("[sensor x]\n[sensor x]\n" + std::string(split)) == "r.recipe:2: [sensor x] defined twice");
+}

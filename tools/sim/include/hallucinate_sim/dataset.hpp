@@ -34,12 +34,21 @@ struct SplitData {
   double seconds = 0;
 };
 
+// The laser of the scene drawn from `scene_seed`: with a height range, its own mounting height, from a
+// random stream of its own (the scene's other draws do not move).
+inline LaserSpec scene_laser(const LaserSpec& laser, std::uint64_t scene_seed) {
+  LaserSpec l = laser;
+  if (l.height_max > l.height) l.height = Rng(mix64(scene_seed ^ 0x4E16A7ULL)).uniform(laser.height, laser.height_max);
+  return l;
+}
+
 // The scenes of split `split` are drawn from seeds that depend on (dataset seed, split name,
 // scene index); a scene in which no free pose is found is redrawn from a derived seed.
 inline SplitData generate_split(const Recipe& rec, const SplitSpec& split, std::ostream* log = nullptr) {
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
   const MixSpec& mix = rec.mixes.at(split.mix);
+  const LaserSpec& laser = split.sensor.empty() ? rec.laser : rec.lasers.at(split.sensor);
   SplitData d;
   d.name = split.name;
   d.beams = rec.laser.beams;
@@ -58,7 +67,7 @@ inline SplitData generate_split(const Recipe& rec, const SplitSpec& split, std::
       Rng rng(mix64(seed ^ 0x5CA45CA45CA4ULL));
       std::vector<Pose2D> poses;
       for (long long j = 0; j < split.scans_per_scene; ++j) {
-        auto p = sample_pose(scene, rec.truth, rec.laser, mix.look_at_object_probability, rng);
+        auto p = sample_pose(scene, rec.truth, laser, mix.look_at_object_probability, rng);
         if (!p) break;
         poses.push_back(*p);
       }
@@ -67,7 +76,7 @@ inline SplitData generate_split(const Recipe& rec, const SplitSpec& split, std::
         seed = mix64(seed + 0x9E37ULL);
         continue;
       }
-      PairSimulator sim(scene, rec.laser, rec.truth, camera);
+      PairSimulator sim(scene, scene_laser(laser, seed), rec.truth, camera);
       for (const Pose2D& p : poses) {
         sim.simulate(p, rng, &d.x[row * d.beams], &d.y[row * d.beams]);
         d.pose[row * 3 + 0] = static_cast<float>(p.x);
@@ -135,6 +144,7 @@ inline std::vector<SplitData> generate_dataset(Recipe rec, const GenerateOptions
     rec.laser.beams = *opt.beams;
     if (rec.laser.beams == 0 || rec.laser.field_of_view() > two_pi + 1e-9)
       throw std::runtime_error("--beams " + std::to_string(*opt.beams) + " does not fit in 360 degrees at this angle increment");
+    for (auto& [name, l] : rec.lasers) l.beams = rec.laser.beams;  // every sensor on the one grid
   }
   if (opt.seed) rec.seed = *opt.seed;
   const bool text = opt.text_output.value_or(rec.text_output);

@@ -1,7 +1,9 @@
 // The 2D laser and the analytic ground truth (paper eq. 1), cast together in one pass.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "hallucinate_sim/rng.hpp"
@@ -21,8 +23,16 @@ struct LaserSpec {
   double quantisation = 0.01;  // reported ranges are multiples of this (0: none)
   double dropout_probability = 0.002;  // a beam reports NaN
   double glass_return_probability = 0.0;  // a beam whose first hit is glass returns from it
+  // Real lasers (docs/dataset.md, "Real lasers"). At their defaults none of these draws a random
+  // number, so every earlier split is byte-identical.
+  double height_max = 0;                // > height: each scene's laser height is drawn in [height, height_max]
+  double laser_increment = 0;           // > 0: the laser's own beam spacing [rad], resampled to angle_increment
+  double mixed_pixel_probability = 0;   // at a depth edge, the return lands between the two surfaces
+  double grazing_dropout_probability = 0;  // a beam meeting its surface beyond grazing_angle returns nothing
+  double grazing_angle = 1.22;          // [rad] from the surface normal (70 degrees)
+  double angular_jitter = 0;            // [rad] sigma of each scan's yaw offset of the laser against the robot
 
-  double angle_min() const { return -0.5 * static_cast<double>(beams - 1) * angle_increment; }
+  double angle_min() const { return -0.5 * static_cast<double>(beams - 1) * angle_increment + centre_offset; }
   double angle(std::size_t i) const { return angle_min() + static_cast<double>(i) * angle_increment; }
   double field_of_view() const { return static_cast<double>(beams) * angle_increment; }
 
@@ -39,8 +49,24 @@ struct LaserSpec {
     l.quantisation = 0;
     l.dropout_probability = 0;
     l.glass_return_probability = 0;
+    l.mixed_pixel_probability = l.grazing_dropout_probability = l.angular_jitter = 0;
     return l;
   }
+  // The laser as it scans when its beam spacing differs from the model grid's: the same first beam,
+  // as many of its own beams as fit in the grid's span.
+  bool resampled() const { return laser_increment > 0 && std::abs(laser_increment - angle_increment) > 1e-12; }
+  LaserSpec native() const {
+    LaserSpec l = *this;
+    if (!resampled()) return l;
+    const double span = static_cast<double>(beams - 1) * angle_increment;
+    l.beams = static_cast<std::size_t>(std::floor(span / laser_increment + 1e-9)) + 1;
+    l.angle_increment = laser_increment;
+    l.laser_increment = 0;
+    l.centre_offset = 0;
+    l.centre_offset = angle_min() - l.angle_min();  // keep the first beam where the grid's is
+    return l;
+  }
+  double centre_offset = 0;  // [rad] added to angle_min(): a native laser starts at the grid's first beam
 };
 
 // Which heights are obstacles for the robot: [eps, robot_height] (paper: eps = 0.05 m, H).
@@ -170,6 +196,17 @@ class ScanCaster {
 
 // Applies the sensor model to noise-free distances, giving what the laser reports:
 // a range in [range_min, max_range], NaN for a dropout, +inf for no return within max_range.
+// Mixed pixels: at a depth edge a real laser's spot covers both surfaces and may report a range
+// between them. Grazing dropouts: a surface met far from its normal sends too little light back.
+// The incidence is estimated from the neighbouring beams' ranges (the surface's slope along the scan).
+inline double incidence(const BeamDistances& d, const LaserSpec& laser, std::size_t i) {
+  if (i == 0 || i + 1 >= laser.beams) return 0;
+  const double a = d.solid[i - 1], b = d.solid[i], c = d.solid[i + 1];
+  if (!(a < inf && b < inf && c < inf) || std::abs(a - c) > 0.25 * b) return 0;  // an edge, not a slope
+  const double slope = (c - a) / (2 * laser.angle_increment * b);  // d(ln r)/d(theta) = tan(incidence)
+  return std::atan(std::abs(slope));
+}
+
 inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, float* x) {
   const double sigma = laser.noise_sigma_min == laser.noise_sigma_max
                            ? laser.noise_sigma_min
@@ -178,6 +215,18 @@ inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, fl
     double r = d.solid[i];
     if (d.glass[i] < r && laser.glass_return_probability > 0 && rng.chance(laser.glass_return_probability))
       r = d.glass[i];
+    if (laser.mixed_pixel_probability > 0 && r < inf) {
+      // The farther neighbour across an edge (a jump of more than 0.3 m): the spot straddles both.
+      double far = r;
+      for (std::size_t j : {i - 1, i + 1})
+        if (j < laser.beams && d.solid[j] > r + 0.3) far = std::max(far, std::min(d.solid[j], laser.max_range));
+      if (far > r && rng.chance(laser.mixed_pixel_probability)) r += rng.uniform() * (far - r);
+    }
+    if (laser.grazing_dropout_probability > 0 && r < inf && incidence(d, laser, i) > laser.grazing_angle &&
+        rng.chance(laser.grazing_dropout_probability)) {
+      x[i] = std::numeric_limits<float>::infinity();  // no light back: "no return", as real drivers say
+      continue;
+    }
     if (laser.dropout_probability > 0 && rng.chance(laser.dropout_probability)) {
       x[i] = std::numeric_limits<float>::quiet_NaN();
       continue;

@@ -57,6 +57,7 @@ struct MixSpec {
 
 struct SplitSpec {
   std::string name, mix;
+  std::string sensor;  // a [sensor NAME], or empty for [sensor]
   long long scenes = 0, scans_per_scene = 0;
   int line = 0;
   std::size_t pairs() const { return static_cast<std::size_t>(scenes * scans_per_scene); }
@@ -68,7 +69,8 @@ struct Recipe {
   std::string path;
   std::uint64_t seed = 2018;
   bool text_output = false;
-  LaserSpec laser;
+  LaserSpec laser;                          // [sensor]: the model grid's laser
+  std::map<std::string, LaserSpec> lasers;  // [sensor NAME]: other lasers on the same grid
   TruthSpec truth;
   TruthSource source = TruthSource::analytic;
   DepthCameraSpec camera;
@@ -115,6 +117,40 @@ inline void read_mix(SectionReader& r, MixSpec& m) {
   r.real("free_table_wall_clearance", m.free_table_wall_clearance, 0, 3);
 }
 
+inline void read_sensor(SectionReader& r, LaserSpec& l, int line) {
+  std::string preset = "s300";
+  r.word("preset", preset, {"s300"});
+  long long beams = static_cast<long long>(l.beams);
+  FloatRange sigma{l.noise_sigma_min, l.noise_sigma_max};
+  FloatRange height{l.height, std::max(l.height, l.height_max)};
+  double laser_increment_deg = l.laser_increment * 180 / pi, jitter_deg = l.angular_jitter * 180 / pi;
+  double grazing_deg = l.grazing_angle * 180 / pi;
+  r.integer("beams", beams, 1, 720);
+  r.real("angle_increment_deg", l.angle_increment, 0.01, 10, pi / 180);
+  r.real("max_range", l.max_range, 0.5, 200);
+  r.real("range_min", l.range_min, 0, 5);
+  r.range("laser_height", height, 0, 3);  // a range: each scene draws its own
+  r.real("laser_increment_deg", laser_increment_deg, 0, 10);
+  r.real("mixed_pixel_probability", l.mixed_pixel_probability, 0, 1);
+  r.real("grazing_dropout_probability", l.grazing_dropout_probability, 0, 1);
+  r.real("grazing_angle_deg", grazing_deg, 0, 90);
+  r.real("angular_jitter_deg", jitter_deg, 0, 5);
+  r.range("noise_sigma", sigma, 0, 1);
+  r.real("quantisation", l.quantisation, 0, 1);
+  r.real("dropout_probability", l.dropout_probability, 0, 1);
+  r.real("glass_return_probability", l.glass_return_probability, 0, 1);
+  r.apply();
+  l.beams = static_cast<std::size_t>(beams);
+  l.noise_sigma_min = sigma.lo;
+  l.noise_sigma_max = sigma.hi;
+  l.height = height.lo;
+  l.height_max = height.hi > height.lo ? height.hi : 0;
+  l.laser_increment = laser_increment_deg * pi / 180;
+  l.angular_jitter = jitter_deg * pi / 180;
+  l.grazing_angle = grazing_deg * pi / 180;
+  if (l.field_of_view() > two_pi + 1e-9) r.fail(line, "beams * angle_increment_deg exceeds 360 degrees");
+}
+
 }  // namespace detail
 
 // Parses a recipe; throws ConfigError("file:line: ...") on any problem.
@@ -137,26 +173,18 @@ inline Recipe parse_recipe(std::istream& in, const std::string& file) {
       r.apply();
       rec.seed = static_cast<std::uint64_t>(seed);
     } else if (sec.type == "sensor") {
-      needs_name(false);
-      LaserSpec& l = rec.laser;
-      std::string preset = "s300";
-      r.word("preset", preset, {"s300"});
-      long long beams = static_cast<long long>(l.beams);
-      FloatRange sigma{l.noise_sigma_min, l.noise_sigma_max};
-      r.integer("beams", beams, 1, 720);
-      r.real("angle_increment_deg", l.angle_increment, 0.01, 10, pi / 180);
-      r.real("max_range", l.max_range, 0.5, 200);
-      r.real("range_min", l.range_min, 0, 5);
-      r.real("laser_height", l.height, 0, 3);
-      r.range("noise_sigma", sigma, 0, 1);
-      r.real("quantisation", l.quantisation, 0, 1);
-      r.real("dropout_probability", l.dropout_probability, 0, 1);
-      r.real("glass_return_probability", l.glass_return_probability, 0, 1);
-      r.apply();
-      l.beams = static_cast<std::size_t>(beams);
-      l.noise_sigma_min = sigma.lo;
-      l.noise_sigma_max = sigma.hi;
-      if (l.field_of_view() > two_pi + 1e-9) r.fail(sec.line, "beams * angle_increment_deg exceeds 360 degrees");
+      // [sensor] is the model grid's laser; [sensor NAME] starts from it and changes the laser only.
+      if (sec.name.empty()) {
+        detail::read_sensor(r, rec.laser, sec.line);
+      } else {
+        if (rec.lasers.count(sec.name)) r.fail(sec.line, "[sensor " + sec.name + "] defined twice");
+        LaserSpec l = rec.laser;
+        detail::read_sensor(r, l, sec.line);
+        if (l.beams != rec.laser.beams || l.angle_increment != rec.laser.angle_increment)
+          r.fail(sec.line, "[sensor " + sec.name + "] must keep the model grid of [sensor] (beams, angle_increment_deg); "
+                 "give the laser's own spacing as laser_increment_deg");
+        rec.lasers[sec.name] = l;
+      }
     } else if (sec.type == "truth") {
       needs_name(false);
       std::string source = "analytic";
@@ -205,11 +233,14 @@ inline Recipe parse_recipe(std::istream& in, const std::string& file) {
       s.mix = "default";
       s.line = sec.line;
       r.text("mix", s.mix);
+      r.text("sensor", s.sensor);
       r.integer("scenes", s.scenes, 1, 10000000);
       r.integer("scans_per_scene", s.scans_per_scene, 1, 100000);
       r.apply();
       if (!r.find("scenes") || !r.find("scans_per_scene"))
         r.fail(sec.line, "[split " + s.name + "] needs 'scenes' and 'scans_per_scene'");
+      if (const ConfigEntry* e = r.find("sensor"); e && !rec.lasers.count(s.sensor))
+        r.fail(e->line, "unknown sensor '" + s.sensor + "' (define [sensor " + s.sensor + "] above)");
       if (const ConfigEntry* e = r.find("mix"); e && !rec.mixes.count(s.mix))
         r.fail(e->line, "unknown mix '" + s.mix + "' (define [mix " + s.mix + "] above)");
       if (split_lines.count(s.name)) r.fail(sec.line, "split '" + s.name + "' defined twice");

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hallucinate/groundtruth/depth_projection.hpp"
+#include "hallucinate/scan/grid.hpp"
 #include "hallucinate_sim/camera.hpp"
 #include "hallucinate_sim/laser.hpp"
 
@@ -62,14 +63,36 @@ class PairSimulator {
  public:
   PairSimulator(const Scene& scene, const LaserSpec& laser, const TruthSpec& truth,
                 const DepthCameraSpec* camera = nullptr)
-      : scene_(scene), caster_(scene, laser, truth), truth_(truth), camera_(camera) {}
+      : scene_(scene), caster_(scene, laser, truth), truth_(truth), camera_(camera) {
+    if (laser.resampled() || laser.angular_jitter > 0) native_.emplace(scene, laser.native(), truth);
+    if (laser.resampled()) {
+      // The front end's rule (hallucinate/scan/grid.hpp): each model beam takes the minimum of the
+      // laser beams that overlap it, so training sees what a robot with this laser feeds the network.
+      const scan::Grid grid{laser.angle_min(), laser.angle_increment, static_cast<int>(laser.beams), false};
+      const LaserSpec& n = native_->laser();
+      spans_.resize(n.beams);
+      for (std::size_t k = 0; k < n.beams; ++k) spans_[k] = grid.span(n.angle(k), n.angle_increment);
+    }
+  }
 
   // x from the laser model; y analytic (eq. 1, fused as min(x, y_true)), or, when a camera is
   // given, the paper's pipeline: a simulated depth image projected to 1D and fused with x.
   void simulate(Pose2D pose, Rng& rng, float* x, float* y) {
     const LaserSpec& laser = caster_.laser();
     caster_.cast(pose, d_);
-    measure(d_, laser, rng, x);
+    if (native_) {
+      // The laser itself: its own beams, turned by this scan's jitter; the truth stays on the grid.
+      Pose2D turned = pose;
+      if (laser.angular_jitter > 0) turned.yaw += laser.angular_jitter * rng.normal();
+      native_->cast(turned, native_d_);
+      const LaserSpec& n = native_->laser();
+      native_x_.resize(n.beams);
+      measure(native_d_, n, rng, native_x_.data());
+      if (laser.resampled()) resample(native_x_.data(), x, laser.beams);
+      else std::copy(native_x_.begin(), native_x_.end(), x);
+    } else {
+      measure(d_, laser, rng, x);
+    }
     if (camera_ == nullptr) {
       truth_for(d_, x, laser, y);
       return;
@@ -98,8 +121,26 @@ class PairSimulator {
   const BeamDistances& distances() const { return d_; }
 
  private:
+  // Grid beam j: the smallest finite reading of the laser beams over it; +inf if one said "no return"
+  // and none read a range; NaN if all were dropouts.
+  void resample(const float* native, float* x, std::size_t beams) const {
+    for (std::size_t j = 0; j < beams; ++j) x[j] = std::numeric_limits<float>::quiet_NaN();
+    for (std::size_t k = 0; k < spans_.size(); ++k) {
+      for (int i = 0; i < spans_[k].count; ++i) {
+        float& g = x[static_cast<std::size_t>(spans_[k].first + i)];
+        const float v = native[k];
+        if (std::isnan(v)) continue;
+        if (std::isnan(g) || v < g) g = v;
+      }
+    }
+  }
+
   const Scene& scene_;
   ScanCaster caster_;
+  std::optional<ScanCaster> native_;  // the laser's own beams, when they are not the grid's
+  std::vector<scan::BeamSpan> spans_;
+  BeamDistances native_d_;
+  std::vector<float> native_x_;
   TruthSpec truth_;
   const DepthCameraSpec* camera_;
   BeamDistances d_;
