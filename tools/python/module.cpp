@@ -1,7 +1,9 @@
 // hallucinate._core: the CLI's run-time models (every Table I spec, chosen by the weights file) and
 // the scan front end, on numpy arrays without copies. The Python package (python/hallucinate/)
 // re-exports these and adds the pure-Python parts (bags, simulator, evaluation).
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -63,30 +65,44 @@ class Model {
   const Weights& weights() const { return pool_->weights(); }
   int beams() const { return weights().shape.beams; }
 
-  // The network on rows of beams() scaled values; `scale` 0: the network's [0, 1] interface,
-  // otherwise metres (x * (1 / s) in, y * s out, the same operations as Network::hallucinate).
+  // The network on rows of beams() values: the [0, 1] interface, or metres (x * (1 / s) in, y * s out,
+  // the operations of Network::hallucinate).
   py::array run(py::handle x, py::handle out, bool metres, const char* name) {
     Rows r = checked_rows(x, out, beams(), name);
     Instances::Lease m = pool_->acquire();
-    const int n = beams();
-    const float s = static_cast<float>(weights().max_range);
     {
       py::gil_scoped_release unlocked;
-      float scaled[256];
-      for (py::ssize_t row = 0; row < r.count; ++row) {
-        const float* in = r.in + row * n;
-        float* o = r.out + row * n;
-        if (metres) {
-          const float inv = 1.0f / s;
-          for (int k = 0; k < n; ++k) scaled[k] = in[k] * inv;
-          m->infer(scaled, o);
-          for (int k = 0; k < n; ++k) o[k] *= s;
-        } else {
-          m->infer(in, o);
-        }
-      }
+      compute(*m, r, metres);
     }
     return r.result;
+  }
+
+  // For the benchmark: seconds per call of the same loop run `repeats` times from C++, in this process.
+  double time_cpp(py::handle x, int repeats) {
+    Rows r = checked_rows(x, py::none(), beams(), "ranges");
+    Instances::Lease m = pool_->acquire();
+    py::gil_scoped_release unlocked;
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < repeats; ++i) compute(*m, r, true);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / std::max(repeats, 1);
+  }
+
+  void compute(cli::Model& m, const Rows& r, bool metres) const {
+    const int n = beams();
+    const float s = static_cast<float>(weights().max_range);
+    float scaled[256];
+    for (py::ssize_t row = 0; row < r.count; ++row) {
+      const float* in = r.in + row * n;
+      float* o = r.out + row * n;
+      if (metres) {
+        const float inv = 1.0f / s;
+        for (int k = 0; k < n; ++k) scaled[k] = in[k] * inv;
+        m.infer(scaled, o);
+        for (int k = 0; k < n; ++k) o[k] *= s;
+      } else {
+        m.infer(in, o);
+      }
+    }
   }
 
   const std::shared_ptr<Instances>& pool() const { return pool_; }
@@ -254,6 +270,8 @@ PYBIND11_MODULE(_core, m) {
            py::arg("ranges"), py::arg("out") = py::none(),
            "Metres in, metres out: float32 [N] or [scans, N] beams at the training resolution (0.5 deg);\n"
            "each row is one window. The same numbers as Network::hallucinate in C++.")
+      .def("_time_cpp", &Model::time_cpp, py::arg("ranges"), py::arg("repeats"),
+           "Seconds per hallucinate(ranges) call, looped in C++ (hallucinate.benchmark's reference).")
       .def("__repr__", [](const Model& x) {
         return "<hallucinate.Model " + hallucinate::cli::describe(x.weights().shape) + ", max_range " +
                std::to_string(x.weights().max_range) + " m, '" + x.weights().path + "'>";
