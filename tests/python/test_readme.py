@@ -9,7 +9,8 @@ from support import SOURCE_DIR, needs_build
 
 
 def readme_example():
-    text = open(os.path.join(SOURCE_DIR, "README.md")).read()
+    with open(os.path.join(SOURCE_DIR, "README.md")) as f:
+        text = f.read()
     m = re.search(r"<!-- python-example -->\s*```python\n(.*?)```", text, re.S)
     return m.group(1) if m else None
 

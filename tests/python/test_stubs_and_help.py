@@ -13,7 +13,8 @@ PACKAGE = os.path.dirname(hallucinate.__file__)
 
 def stub_names(path):
     """{name: set of member names} for classes, and {name: None} for functions / variables."""
-    tree = ast.parse(open(path).read())
+    with open(path) as f:
+        tree = ast.parse(f.read())
     names = {}
     for node in tree.body:
         if isinstance(node, ast.ClassDef):
