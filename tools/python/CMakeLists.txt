@@ -41,5 +41,5 @@ execute_process(COMMAND ${HALLUCINATE_PYTHON} -c
   "import site, sys; p = sys.argv[1].rstrip('/') + '/'; d = [s for s in site.getsitepackages() if s.startswith(p)]; print(d[0][len(p):] if d else 'lib/python%d.%d/site-packages' % sys.version_info[:2])"
   ${CMAKE_INSTALL_PREFIX} OUTPUT_VARIABLE _hl_site OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(HALLUCINATE_PYTHON_INSTALL_DIR ${_hl_site} CACHE STRING "Python package directory, relative to the install prefix")
-install(TARGETS hallucinate_python LIBRARY DESTINATION ${HALLUCINATE_PYTHON_INSTALL_DIR}/hallucinate)
-install(FILES ${_hl_py_sources} DESTINATION ${HALLUCINATE_PYTHON_INSTALL_DIR}/hallucinate)
+install(TARGETS hallucinate_python LIBRARY DESTINATION ${HALLUCINATE_PYTHON_INSTALL_DIR}/hallucinate COMPONENT python)
+install(FILES ${_hl_py_sources} DESTINATION ${HALLUCINATE_PYTHON_INSTALL_DIR}/hallucinate COMPONENT python)
