@@ -22,6 +22,12 @@ if(TARGET hallucinate_python AND TARGET hallucinate_cli)
   if(TARGET hallucinate-eval)
     list(APPEND _hl_py_env "HALLUCINATE_EVAL=$<TARGET_FILE:hallucinate-eval>")
   endif()
+  # The benchmark runs and prints its table (docs/python.md). Its --max-ratio goal is not checked
+  # here: beside a parallel build on two cores the batch-32 ratio swung between 0.93 and 1.11.
+  add_test(NAME python_benchmark COMMAND ${HALLUCINATE_PYTHON} -m hallucinate.benchmark --rounds 3
+           --weights ${HALLUCINATE_GOLDEN_DIR}/authors_add_g2.safetensors)
+  set_tests_properties(python_benchmark PROPERTIES ENVIRONMENT "${_hl_py_env}"
+                       PASS_REGULAR_EXPRESSION "\n +32 +[0-9.]+ +[0-9.]+ +[0-9.]+ ")
   foreach(_t ${_hl_py_tests})
     get_filename_component(_n ${_t} NAME_WE)
     add_test(NAME python_${_n} COMMAND ${HALLUCINATE_PYTHON} ${_t})
