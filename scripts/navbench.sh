@@ -12,7 +12,7 @@ build=${HALLUCINATE_NAVBENCH_BUILD_DIR:-$root/build/navbench}
 out=${HALLUCINATE_NAVBENCH_OUT:-$root/out/navbench}
 jobs=$(nproc)
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$build" -j"$jobs" --target hallucinate-navbench hallucinate-sim hallucinate-eval
+cmake --build "$build" -j"$jobs" --target hallucinate-navbench hallucinate-sim hallucinate-eval hallucinate_cli
 build=$(cd "$build" && pwd)
 rm -rf "$out"
 mkdir -p "$out"
@@ -45,5 +45,15 @@ models=("$root/weights/default.safetensors" "$root/weights/paper_config0.safeten
   echo "$baseline"
 } | tee -a "$out/results.md"
 rm -rf "$out/data"
+# Real geometry: scans cast through the two real 3D scans of an office, when ../shared has them.
+real3d=$root/../shared/data/real-3d
+if [ -d "$real3d" ]; then
+  args=(--cli "$build/tools/cli/hallucinate" --real-3d "$real3d")
+  for m in "${models[@]}"; do args+=(--weights "$(basename "$m" .safetensors)=$m"); done
+  { echo; echo "#### Real geometry (tools/navbench/real_geometry.py)"; echo
+    /usr/bin/python3 "$root/tools/navbench/real_geometry.py" "${args[@]}"; } | tee -a "$out/results.md"
+else
+  echo "navbench: no real 3D scans in $real3d; the real-geometry table is skipped"
+fi
 echo
 echo "navbench: $((SECONDS - start)) s after the build; tables in $out/results.md, drawings in $out/drawings/"

@@ -8,3 +8,5 @@ if(TARGET hallucinate-navbench)
   set_tests_properties(navbench_program PROPERTIES
     PASS_REGULAR_EXPRESSION "\\| ground truth \\| 0\\.0 % \\| 0\\.0 % \\| 0\\.0 % \\| 0\\.00 \\| 0\\.00 \\| 0\\.0000 \\|")
 endif()
+# The real-geometry test's casting (tools/navbench/real_geometry.py) on a synthetic cloud.
+add_test(NAME navbench_real_geometry_test COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/real_geometry_test.py)

@@ -1,0 +1,57 @@
+"""tools/navbench/real_geometry.py on a synthetic cloud whose answers follow from its geometry: a wall
+4 m ahead seen from top to bottom, a table top 2 m ahead whose legs stand outside the beams, and a
+region the scanner never saw down to the floor."""
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "../../tools/navbench"))
+import real_geometry as rg  # noqa: E402
+
+
+def surface(xs, ys, zs):
+    g = np.stack(np.meshgrid(xs, ys, zs, indexing="ij"), -1).reshape(-1, 3)
+    return g.astype(np.float32)
+
+
+class RealGeometry(unittest.TestCase):
+    def setUp(self):
+        step = 0.02
+        floor = surface(np.arange(-1.0, 4.0, step), np.arange(-2.0, 2.0, step), [0.0])
+        wall = surface([4.0], np.arange(-2.0, 2.0, step), np.arange(0.05, 2.0, 0.3))  # no line in the laser band
+        top = surface(np.arange(2.0, 2.8, step), np.arange(0.2, 1.2, step), [0.72])  # a table top, legs elsewhere
+        self.cloud = np.concatenate([floor, wall, top])
+        self.pose = (1.0, 0.7, 0.0)  # looking along +x, under the top
+
+    def test_wall_and_table(self):
+        laser, truth, floor, observed, lo = rg.grids(self.cloud)
+        x, y, counted = rg.cast(laser, truth, observed, lo, self.pose)
+        mid = rg.BEAMS // 2
+        # Straight ahead: the laser reaches the wall 3 m away (between its scan lines), the truth stops
+        # at the table's edge 1 m away; the floor under the top was seen, so the beam counts.
+        self.assertAlmostEqual(float(x[mid]), 3.0, delta=0.06)
+        self.assertAlmostEqual(float(y[mid]), 1.0, delta=0.06)
+        self.assertTrue(counted[mid])
+
+    def test_unseen_floor_is_left_out(self):
+        # Remove the floor beyond x = 2.5 under the table: the laser's path there was never seen low.
+        keep = ~((self.cloud[:, 2] < 0.04) & (self.cloud[:, 0] > 2.5) & (self.cloud[:, 1] > 0.1) & (self.cloud[:, 1] < 1.3))
+        laser, truth, floor, observed, lo = rg.grids(self.cloud[keep])
+        x, y, counted = rg.cast(laser, truth, observed, lo, self.pose)
+        self.assertFalse(counted[rg.BEAMS // 2])
+
+    def test_score_counts_only_counted_beams(self):
+        x = np.array([[3.0, 5.0]], np.float32)
+        y = np.array([[1.0, 5.0]], np.float32)
+        out = np.array([[1.0, 4.0]], np.float32)  # hits the hidden one, invents 1 m on the other
+        r, miss, phantom, hidden, right = rg.score(x, y, out, np.array([[True, True]]))
+        self.assertEqual((hidden, right), (1, 0))  # the 5 m beam is beyond the phantom range
+        self.assertEqual(miss, 0.0)
+        r2, *_ = rg.score(x, y, out, np.array([[True, False]]))
+        self.assertEqual(r2, 0.0)
+
+
+if __name__ == "__main__":
+    unittest.main()
