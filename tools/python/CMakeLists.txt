@@ -15,7 +15,8 @@ if(NOT pybind11_FOUND)
 endif()
 
 set(HALLUCINATE_PYTHON_PACKAGE ${CMAKE_BINARY_DIR}/python/hallucinate)
-pybind11_add_module(hallucinate_python module.cpp)
+# NO_EXTRAS: no LTO (the network code is in the static hallucinate_runtime, which LTO cannot see into).
+pybind11_add_module(hallucinate_python NO_EXTRAS module.cpp)
 target_link_libraries(hallucinate_python PRIVATE hallucinate_runtime hallucinate_warnings)
 target_compile_definitions(hallucinate_python PRIVATE
   HALLUCINATE_SOURCE_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/default.safetensors")

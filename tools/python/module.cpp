@@ -60,7 +60,11 @@ std::string gamma_text(const cli::ModelShape& s) {
 // A loaded weights file: the spec it chose and its window network.
 class Model {
  public:
-  explicit Model(std::shared_ptr<Instances> pool) : pool_(std::move(pool)) {}
+  static constexpr int max_window = 256;  // the metres path's scratch row; Table I windows are 126 and 128
+
+  explicit Model(std::shared_ptr<Instances> pool) : pool_(std::move(pool)) {
+    if (beams() > max_window) throw std::runtime_error("hallucinate: a window of more than 256 beams");
+  }
 
   const Weights& weights() const { return pool_->weights(); }
   int beams() const { return weights().shape.beams; }
@@ -90,7 +94,7 @@ class Model {
   void compute(cli::Model& m, const Rows& r, bool metres) const {
     const int n = beams();
     const float s = static_cast<float>(weights().max_range);
-    float scaled[256];
+    float scaled[max_window];
     for (py::ssize_t row = 0; row < r.count; ++row) {
       const float* in = r.in + row * n;
       float* o = r.out + row * n;
