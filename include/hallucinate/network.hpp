@@ -43,24 +43,6 @@ struct tuples<S, std::integer_sequence<int, l...>> {
 }  // namespace detail
 
 template <class S>
-class Network;
-namespace detail {
-template <class To, class From, int... l>
-void copy_layers(const Network<From>& from, Network<To>& to, std::integer_sequence<int, l...>) noexcept {
-  auto one = [&](auto& dst, const auto& src) {
-    using D = std::decay_t<decltype(dst)>;
-    using F = std::decay_t<decltype(src)>;
-    static_assert(D::in_channels == F::in_channels && D::out_channels == F::out_channels && D::kernel == F::kernel &&
-                      D::stride == F::stride && D::transposed == F::transposed,
-                  "hallucinate: copy_weights needs layers of the same channels, kernel and stride");
-    dst.weight = src.weight;
-    dst.bias = src.bias;
-  };
-  (one(to.template layer<l>(), from.template layer<l>()), ...);
-}
-}  // namespace detail
-
-template <class S>
 class Network {
   static_assert(spec_is_valid<S>(), "hallucinate: invalid network spec");
   using tuples = detail::tuples<S, std::make_integer_sequence<int, S::layers>>;
@@ -111,13 +93,9 @@ class Network {
   // False until a loader has filled this network; an unloaded network outputs zeros.
   bool loaded() const noexcept { return loaded_; }
 
-  // For loaders and the trainer: the folded layers.
-  template <int l>
-  layer_type<l>& layer() noexcept { return std::get<l>(layers_); }
+  // The folded layers, read-only; only a NetworkWriter (the loaders) writes them.
   template <int l>
   const layer_type<l>& layer() const noexcept { return std::get<l>(layers_); }
-  void set_max_range(scalar s) noexcept { max_range_ = s; }
-  void set_loaded(bool loaded) noexcept { loaded_ = loaded; }
 
  private:
   template <class In, class Out>
@@ -174,10 +152,40 @@ class Network {
     }
   }
 
+  friend struct NetworkWriter;
   typename tuples::layers layers_{};
   scalar max_range_ = scalar(30);
   bool loaded_ = false;
 };
+
+// The one door through which a network's folded layers and settings are written: the loader
+// (io/load.hpp), copy_weights below, and tests that make weights by hand. Inference only reads them.
+struct NetworkWriter {
+  template <int l, class S>
+  static typename Network<S>::template layer_type<l>& layer(Network<S>& net) noexcept {
+    return std::get<l>(net.layers_);
+  }
+  template <class S>
+  static void set_max_range(Network<S>& net, typename S::scalar s) noexcept { net.max_range_ = s; }
+  template <class S>
+  static void set_loaded(Network<S>& net, bool loaded) noexcept { net.loaded_ = loaded; }
+};
+
+namespace detail {
+template <class To, class From, int... l>
+void copy_layers(const Network<From>& from, Network<To>& to, std::integer_sequence<int, l...>) noexcept {
+  auto one = [&](auto& dst, const auto& src) {
+    using D = std::decay_t<decltype(dst)>;
+    using F = std::decay_t<decltype(src)>;
+    static_assert(D::in_channels == F::in_channels && D::out_channels == F::out_channels && D::kernel == F::kernel &&
+                      D::stride == F::stride && D::transposed == F::transposed,
+                  "hallucinate: copy_weights needs layers of the same channels, kernel and stride");
+    dst.weight = src.weight;
+    dst.bias = src.bias;
+  };
+  (one(NetworkWriter::layer<l>(to), from.template layer<l>()), ...);
+}
+}  // namespace detail
 
 // Copies the folded weights between two networks whose layers have the same channels, kernel and
 // stride, whatever their beam counts: a window network and its ring (ring.hpp), or two window widths.
@@ -185,8 +193,8 @@ template <class To, class From>
 void copy_weights(const Network<From>& from, Network<To>& to) noexcept {
   static_assert(From::layers == To::layers, "hallucinate: copy_weights needs the same number of layers");
   detail::copy_layers(from, to, std::make_integer_sequence<int, From::layers>{});
-  to.set_max_range(from.max_range());
-  to.set_loaded(from.loaded());
+  NetworkWriter::set_max_range(to, from.max_range());
+  NetworkWriter::set_loaded(to, from.loaded());
 }
 
 }  // namespace hallucinate

@@ -31,14 +31,14 @@ void fill_weights(Net& net, reliability::Bits& bits, float scale, std::integer_s
     for (auto& w : layer.weight) w = scale * (2 * bits.uniform() - 1);
     for (auto& b : layer.bias) b = scale * (2 * bits.uniform() - 1);
   };
-  (fill(net.layer<l>()), ...);
+  (fill(hallucinate::NetworkWriter::layer<l>(net)), ...);
 }
 
 Net* make_network(float scale, std::uint64_t seed) {
   Net* net = new Net();
   reliability::Bits bits(seed);
   fill_weights(*net, bits, scale, std::make_integer_sequence<int, Net::layer_count>{});
-  net->set_loaded(true);
+  hallucinate::NetworkWriter::set_loaded(*net, true);
   return net;
 }
 

@@ -115,10 +115,10 @@ void check_narrow_network() {
   auto net = std::make_unique<N2>();
   auto ws = std::make_unique<typename N2::Workspace>();
   Bits bits(7);
-  for (auto& w : net->template layer<0>().weight) w = 2 * bits.uniform() - 1;
-  for (auto& w : net->template layer<1>().weight) w = 2 * bits.uniform() - 1;
-  net->template layer<1>().bias[0] = 0.3f;
-  net->set_loaded(true);
+  for (auto& w : NetworkWriter::layer<0>(*net).weight) w = 2 * bits.uniform() - 1;
+  for (auto& w : NetworkWriter::layer<1>(*net).weight) w = 2 * bits.uniform() - 1;
+  NetworkWriter::layer<1>(*net).bias[0] = 0.3f;
+  NetworkWriter::set_loaded(*net, true);
   long bad = 0;
   for (int s = 0; s < 2000; ++s) {
     typename N2::Scan in, out, clean, clean_out;

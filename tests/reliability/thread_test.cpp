@@ -95,6 +95,6 @@ TEST_CASE("the comparison sees a different network") {
   auto net = std::make_unique<Net>();
   REQUIRE(io::load_safetensors_file(default_weights_path().c_str(), *net).ok());
   const Reference ref = make_reference(*net);
-  net->layer<0>().bias[0] += 0.25f;
+  NetworkWriter::layer<0>(*net).bias[0] += 0.25f;
   CHECK(run_threads(*net, ref, 2000, 2) > 0);
 }

@@ -63,7 +63,7 @@ TEST_CASE("the sweeps catch a loader that writes part of the network before fail
   Fixture fx;
   const Loader partial = [](const unsigned char* d, std::size_t n, Net& net) {
     const Status s = io::load_safetensors(d, n, net);
-    if (!s) net.layer<3>().weight[7] = 0.5f;  // as if one tensor had been copied in early
+    if (!s) NetworkWriter::layer<3>(net).weight[7] = 0.5f;  // as if one tensor had been copied in early
     return s;
   };
   const Tally t = sweep_flips(fx, partial, false, 37);

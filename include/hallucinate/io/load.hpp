@@ -189,7 +189,7 @@ Status fold_batchnorm(const FoundTensors<S>& found, double bn_eps, Network<S>* i
         status = Status::error(StatusCode::bad_value, "layer %d channel %d: the folded bias overflows", l, o);
         return;
       }
-      if (into) into->template layer<l>().bias[oi] = bias;
+      if (into) NetworkWriter::layer<l>(*into).bias[oi] = bias;
       for (int i = 0; i < d.in_channels; ++i)
         for (int k = 0; k < d.kernel; ++k) {
           const scalar w = static_cast<scalar>(t[conv_weight].value(d.torch_index(o, i, k)) * scale);
@@ -197,7 +197,7 @@ Status fold_batchnorm(const FoundTensors<S>& found, double bn_eps, Network<S>* i
             status = Status::error(StatusCode::bad_value, "layer %d: a folded weight overflows the scalar type", l);
             return;
           }
-          if (into) into->template layer<l>().weight[L::packed_index(o, i, k)] = w;
+          if (into) NetworkWriter::layer<l>(*into).weight[L::packed_index(o, i, k)] = w;
         }
     }
   });
@@ -231,8 +231,8 @@ Status load_safetensors(const void* bytes, std::size_t size, Network<S>& net,
   if (!(status = detail::fold_batchnorm<S>(found, settings.bn_eps, nullptr))) return status;
   // Commit: nothing below can fail.
   detail::fold_batchnorm<S>(found, settings.bn_eps, &net);
-  net.set_max_range(static_cast<typename S::scalar>(settings.max_range));
-  net.set_loaded(true);
+  NetworkWriter::set_max_range(net, static_cast<typename S::scalar>(settings.max_range));
+  NetworkWriter::set_loaded(net, true);
   return Status::success();
 }
 
