@@ -2,6 +2,7 @@
 released while the network computes, and 10^5 calls (good and bad) leak nothing."""
 import math
 import os
+import sys
 import threading
 import tracemalloc
 import unittest
@@ -53,16 +54,27 @@ class Threads(unittest.TestCase):
         self.assertEqual(failures, [])
 
     def test_the_gil_is_released_while_the_network_computes(self):
-        # A long batch in one thread; this thread must get to run Python meanwhile.
+        # A long batch in one thread; this thread counts while it runs. With a long switch interval
+        # the worker keeps the GIL from `started` on unless the call releases it, so a call that held
+        # it would let this loop count nothing (checked with sorted() on 3e7 ints: 0).
         batch = np.tile(self.windows[0], (250, 1))  # 2000 scans
-        done = threading.Event()
-        worker = threading.Thread(target=lambda: (self.model.hallucinate(batch), done.set()))
+        started, done = threading.Event(), threading.Event()
+        interval = sys.getswitchinterval()
+        sys.setswitchinterval(0.5)
+        self.addCleanup(sys.setswitchinterval, interval)
+
+        def work():
+            started.set()
+            self.model.hallucinate(batch)
+            done.set()
+
+        worker = threading.Thread(target=work)
         ticks = 0
         worker.start()
+        started.wait()
         while not done.is_set():
             ticks += 1
         worker.join()
-        # Holding the GIL, the call would let this loop run only around it (a few switch intervals).
         self.assertGreater(ticks, 10000)
 
 
