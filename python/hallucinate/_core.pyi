@@ -1,4 +1,5 @@
 # Type stubs of the compiled module (tools/python/module.cpp); the docstrings are in the module.
+import os
 from typing import Dict, Iterable, Optional, Tuple, Union
 
 import numpy as np
@@ -37,7 +38,7 @@ class Model:
     def hallucinate(self, ranges: Float32Array, out: Optional[Float32Array] = None) -> Float32Array: ...
     def _time_cpp(self, ranges: Float32Array, repeats: int) -> float: ...
 
-def load(path: str, *, beams: Optional[int] = None, skip: Optional[str] = None,
+def load(path: Union[str, bytes, "os.PathLike[str]"], *, beams: Optional[int] = None, skip: Optional[str] = None,
          gamma: Union[str, int, float, None] = None) -> Model: ...
 
 class Hallucinator:

@@ -37,7 +37,6 @@ def hallucinate_bag(in_path, out_path, topic, model, out_topic=None, **options):
         import rosbag
     except ImportError as e:
         raise BagError(f"python3-rosbag is not installed ({e})") from None
-    out_topic = out_topic or topic + "_hallucinated"
     if os.path.abspath(in_path) == os.path.abspath(out_path):
         raise BagError(f"{out_path}: the output would overwrite the input")
     try:
@@ -46,6 +45,9 @@ def hallucinate_bag(in_path, out_path, topic, model, out_topic=None, **options):
         raise BagError(f"{in_path}: cannot read the bag: {e}") from None
     with src:
         topics = src.get_type_and_topic_info().topics
+        if topic not in topics and "/" + topic in topics:  # `scan` for `/scan`, as a node would resolve it
+            topic = "/" + topic
+        out_topic = out_topic or topic + "_hallucinated"
         if topic not in topics:
             raise BagError(f"{in_path}: no topic {topic} (topics: {', '.join(sorted(topics)) or 'none'})")
         if topics[topic].msg_type != "sensor_msgs/LaserScan":

@@ -149,6 +149,14 @@ class Bag(unittest.TestCase):
                     self.assertEqual(f.read(), "untouched")
                 self.assertEqual([f for f in os.listdir(self.dir) if f.startswith(".hallucinate-")], [])
 
+    def test_a_relative_topic_name_is_resolved_as_a_node_would(self):
+        target = os.path.join(self.dir, "relative.bag")
+        status, err = run_bag(self.bag, target, "--topic", "scan", "--weights", WEIGHTS, "--no-return-at", "50")
+        self.assertEqual(status, 0, err)
+        a = [m.message.ranges for m in self.read(target, topics=["/scan_hallucinated"])]
+        b = [m.message.ranges for m in self.read(self.out, topics=["/scan_hallucinated"])]
+        self.assertTrue(same_bits(np.array(a, np.float32), np.array(b, np.float32)))
+
     def test_a_geometry_the_model_cannot_serve_fails_the_whole_bag(self):
         narrow = os.path.join(self.dir, "narrow.bag")
         with rosbag.Bag(narrow, "w") as bag:

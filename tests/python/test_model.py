@@ -166,6 +166,12 @@ class Files(unittest.TestCase):
             self.assertEqual(e.exception.filename, missing)
             with self.assertRaises(IsADirectoryError):
                 hallucinate.load(d)
+        with self.assertRaisesRegex(TypeError, "expected str, bytes or os.PathLike"):
+            hallucinate.load(126)
+
+    def test_a_path_object_loads(self):
+        import pathlib
+        self.assertEqual(hallucinate.load(pathlib.Path(golden("paper_add_g2.safetensors"))).beams, 128)
 
     def test_damaged_files_are_value_errors_saying_what_is_wrong(self):
         with open(golden("authors_add_g2.safetensors"), "rb") as f:

@@ -115,7 +115,10 @@ class Model {
   std::shared_ptr<Instances> pool_;
 };
 
-Model load(const std::string& path, py::object beams, py::object skip, py::object gamma) {
+Model load(py::object path_like, py::object beams, py::object skip, py::object gamma) {
+  // str, bytes or pathlib.Path; anything else is os.fspath's one-line TypeError.
+  py::object fs = py::module_::import("os").attr("fsdecode")(path_like);
+  const std::string path = fs.cast<std::string>();
   cli::ShapeFlags flags;
   if (!beams.is_none()) flags.beams = beams.cast<int>();
   if (!skip.is_none()) {
