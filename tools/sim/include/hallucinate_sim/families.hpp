@@ -6,6 +6,7 @@
 // (desk, shelf, sofa, chair backs) have their back at local -y and face +y.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "hallucinate_sim/rng.hpp"
@@ -32,6 +33,13 @@ inline void add_wall(Scene& s, Vec2 a, Vec2 b, double thickness, double height,
   if (len <= 1e-9) return;
   const double yaw = std::atan2(d.y, d.x);
   s.add(Footprint::box(0.5 * (a + b), yaw, 0.5 * len + 0.5 * thickness, 0.5 * thickness), 0, height, m);
+}
+
+// The wall centre line of an L-shaped corridor, counter-clockwise from the start of leg A: leg A
+// [0,L1] x [0,C] along x, leg B [L1-C,L1] x [C,C+L2] turning left at its end; walls of thickness t.
+inline std::array<Vec2, 6> l_corridor_centre_line(double L1, double L2, double C, double t) {
+  const double e = 0.5 * t;
+  return {{{-e, -e}, {L1 + e, -e}, {L1 + e, C + L2 + e}, {L1 - C - e, C + L2 + e}, {L1 - C - e, C + e}, {-e, C + e}}};
 }
 
 // A glass partition; mullion_spacing > 0 adds solid posts at the ends and every spacing metres.

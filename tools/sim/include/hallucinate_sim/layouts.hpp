@@ -177,11 +177,10 @@ inline Layout build_l_corridor(Scene& s, Rng& r, const MixSpec& m) {
   lay.kind = "l_corridor";
   const double C = draw(r, m.corridor_width), t = draw(r, m.wall_thickness), h = draw(r, m.wall_height);
   const double L1 = std::max(draw(r, m.corridor_length), C + 3.0), L2 = std::max(0.6 * draw(r, m.corridor_length), 3.0);
-  const double R = draw(r, m.side_room_depth), e = 0.5 * t;
-  // The corridor's wall centre lines, counter-clockwise from the start of leg A.
-  const Vec2 c[6] = {{-e, -e}, {L1 + e, -e}, {L1 + e, C + L2 + e}, {L1 - C - e, C + L2 + e}, {L1 - C - e, C + e}, {-e, C + e}};
+  const double R = draw(r, m.side_room_depth);
+  const std::array<Vec2, 6> c = l_corridor_centre_line(L1, L2, C, t);
   for (int w = 0; w < 6; ++w) {
-    const Vec2 a = c[w], b = c[(w + 1) % 6];
+    const Vec2 a = c[static_cast<std::size_t>(w)], b = c[static_cast<std::size_t>((w + 1) % 6)];
     const double len = norm(b - a);
     const int doors = w == 2 || w == 5 ? 0 : draw(r, m.doors);  // none in the two end walls
     build_wall(s, lay, r, m, a, b, t, h, draw_openings(r, m, len, doors), false);

@@ -48,9 +48,8 @@ inline void box_room(Scene& s, double x0, double y0, double x1, double y1, doubl
 }
 // An L-shaped corridor (leg A [0,L1] x [0,C] along x, leg B [L1-C,L1] x [C,C+L2] turning left).
 inline void l_corridor(Scene& s, double L1, double L2, double C, double t) {
-  const double e = 0.5 * t;
-  const Vec2 c[6] = {{-e, -e}, {L1 + e, -e}, {L1 + e, C + L2 + e}, {L1 - C - e, C + L2 + e}, {L1 - C - e, C + e}, {-e, C + e}};
-  for (int w = 0; w < 6; ++w) wall(s, c[w], c[(w + 1) % 6], t);
+  const std::array<Vec2, 6> c = l_corridor_centre_line(L1, L2, C, t);
+  for (std::size_t w = 0; w < c.size(); ++w) wall(s, c[w], c[(w + 1) % c.size()], t);
 }
 
 // Two rooms side by side, A [0,Wa] x [0,D] and B [Wa+t, Wa+t+Wb] x [0,D], joined by a doorway
