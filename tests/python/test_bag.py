@@ -157,6 +157,31 @@ class Bag(unittest.TestCase):
         b = [m.message.ranges for m in self.read(self.out, topics=["/scan_hallucinated"])]
         self.assertTrue(same_bits(np.array(a, np.float32), np.array(b, np.float32)))
 
+    def test_a_laser_that_changes_geometry_is_planned_again(self):
+        # Five 180-beam scans, then the same ranges resampled to 361 beams at 0.5 deg, then 180 again.
+        mixed, target = os.path.join(self.dir, "mixed.bag"), os.path.join(self.dir, "mixed_out.bag")
+        expected = []
+        model = hallucinate.load(WEIGHTS)
+        with rosbag.Bag(mixed, "w") as bag:
+            for i, msg in enumerate(laser_scans(self.records, 30.0)):
+                if i == 15:
+                    break
+                if 5 <= i < 10:
+                    fine = np.repeat(np.asarray(msg.ranges, np.float32), 2)
+                    msg.ranges = np.append(fine, fine[-1]).tolist()
+                    _, msg.angle_increment, msg.angle_max = scans.flaser_geometry(361)
+                h = hallucinate.Hallucinator(model, angle_min=msg.angle_min, angle_increment=msg.angle_increment,
+                                             count=len(msg.ranges), range_min=msg.range_min,
+                                             range_max=msg.range_max, angle_max=msg.angle_max)
+                expected.append(h.process(np.asarray(msg.ranges, np.float32)))
+                bag.write("/scan", msg, msg.header.stamp)
+        status, err = run_bag(mixed, target, "--weights", WEIGHTS)
+        self.assertEqual(status, 0, err)
+        twins = [np.asarray(m.message.ranges, np.float32) for m in self.read(target, topics=["/scan_hallucinated"])]
+        self.assertEqual([len(t) for t in twins], [180] * 5 + [361] * 5 + [180] * 5)
+        for i, (t, e) in enumerate(zip(twins, expected)):
+            self.assertTrue(same_bits(t, e), f"scan {i}")
+
     def test_a_geometry_the_model_cannot_serve_fails_the_whole_bag(self):
         narrow = os.path.join(self.dir, "narrow.bag")
         with rosbag.Bag(narrow, "w") as bag:

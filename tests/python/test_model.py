@@ -156,6 +156,38 @@ class Arrays(unittest.TestCase):
         self.assertTrue(np.all(out == 7.0))
 
 
+    def test_random_arrays_either_work_or_raise_never_crash(self):
+        # 2000 arrays of random dtype, rank, shape, strides, byte offset and `out`: each call returns
+        # the reference answer or raises ValueError / TypeError, and the process lives on.
+        rng = np.random.default_rng(2018)
+        n = self.model.beams
+        reference = self.model.hallucinate(self.scans)
+        dtypes = [np.float32, np.float64, np.float16, np.int32, np.uint8, ">f4", np.complex64, object]
+        worked = 0
+        for trial in range(2000):
+            rows = int(rng.integers(0, 4))
+            last = n if rng.random() < 0.6 else int(rng.integers(0, 2 * n))
+            shape = [(), (last,), (rows, last), (2, rows, last)][int(rng.integers(0, 4))]
+            dtype = dtypes[int(rng.integers(0, len(dtypes)))] if rng.random() < 0.4 else np.float32
+            x = np.zeros(shape, dtype=dtype)
+            if x.ndim and rng.random() < 0.2:
+                x = np.repeat(x, 2, axis=-1)[..., ::2]  # a strided view
+            if x.dtype == np.float32 and x.ndim == 2 and x.shape[1] == n and x.flags.c_contiguous:
+                x[:] = self.scans[:x.shape[0]]
+            out = None
+            if rng.random() < 0.3:
+                out = np.zeros(shape if rng.random() < 0.7 else (rows + 1, n), np.float32)
+            try:
+                y = self.model.hallucinate(x, out=out)
+            except (ValueError, TypeError):
+                continue
+            worked += 1
+            self.assertEqual(x.dtype, np.float32)
+            if x.ndim == 2:
+                self.assertTrue(same_bits(y, reference[:x.shape[0]]), f"trial {trial}")
+        self.assertGreater(worked, 100)
+
+
 @needs_build
 class Files(unittest.TestCase):
     def test_unreadable_files_are_os_errors_naming_the_path(self):
