@@ -7,6 +7,13 @@ if(TARGET hallucinate-navbench)
     COMMAND hallucinate-navbench --per-family 2 --markdown ${CMAKE_CURRENT_BINARY_DIR}/navbench_smoke.md)
   set_tests_properties(navbench_program PROPERTIES
     PASS_REGULAR_EXPRESSION "\\| ground truth \\| 0\\.0 % \\| 0\\.0 % \\| 0\\.0 % \\| 0\\.00 \\| 0\\.00 \\| 0\\.0000 \\|")
+  # Bad input: one line naming it, no tables.
+  add_test(NAME navbench_bad_count COMMAND hallucinate-navbench --per-family 0)
+  set_tests_properties(navbench_bad_count PROPERTIES
+    PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --per-family '0' is not a whole number in \\[1, 100000\\]\n$")
+  add_test(NAME navbench_missing_weights COMMAND hallucinate-navbench --weights ${CMAKE_CURRENT_BINARY_DIR}/no-such.safetensors)
+  set_tests_properties(navbench_missing_weights PROPERTIES
+    PASS_REGULAR_EXPRESSION "^hallucinate-navbench: cannot read weights '[^']*no-such.safetensors': No such file or directory\n$")
 endif()
 # The real-geometry test's casting (tools/navbench/real_geometry.py) on a synthetic cloud.
 add_test(NAME navbench_real_geometry_test COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/real_geometry_test.py)
