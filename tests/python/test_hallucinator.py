@@ -172,6 +172,16 @@ class FrontEnd(unittest.TestCase):
                     hallucinate.Hallucinator(self.model, **kwargs)
                 self.assertNotIn("\n", str(e.exception))
 
+    def test_options_of_the_wrong_type_raise(self):
+        with self.assertRaises(ValueError):
+            hallucinate.Hallucinator(self.model, no_return_at=["far"], **self.s300)
+        with self.assertRaises(TypeError):
+            hallucinate.Hallucinator(self.model, no_return_at=[None], **self.s300)
+        with self.assertRaises(TypeError):
+            hallucinate.Hallucinator(self.model, angle_max=[1.0], **{k: v for k, v in self.s300.items()})
+        with self.assertRaises(TypeError):
+            hallucinate.Hallucinator("not a model", **self.s300)
+
     def test_scans_of_the_wrong_shape_raise(self):
         h = hallucinate.Hallucinator(self.model, **self.s300)
         with self.assertRaisesRegex(ValueError, "541 beams"):

@@ -62,6 +62,10 @@ class Goldens(unittest.TestCase):
             hallucinate.load(bare, beams=126, skip="sideways", gamma=2)
         with self.assertRaisesRegex(ValueError, "gamma '3'"):
             hallucinate.load(bare, beams=126, skip="add", gamma=3)
+        with self.assertRaisesRegex(TypeError, "beams: expected an int"):
+            hallucinate.load(bare, beams="126", skip="add", gamma=2)
+        with self.assertRaisesRegex(ValueError, "no compiled network for 127 beams"):
+            hallucinate.load(bare, beams=127, skip="add", gamma=2)
 
 
 @needs_build

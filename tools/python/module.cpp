@@ -120,7 +120,11 @@ Model load(py::object path_like, py::object beams, py::object skip, py::object g
   py::object fs = py::module_::import("os").attr("fsdecode")(path_like);
   const std::string path = fs.cast<std::string>();
   cli::ShapeFlags flags;
-  if (!beams.is_none()) flags.beams = beams.cast<int>();
+  if (!beams.is_none()) {
+    if (!py::isinstance<py::int_>(beams))
+      throw py::type_error("beams: expected an int (126 or 128), got " + std::string(py::str(py::type::of(beams).attr("__name__"))));
+    flags.beams = beams.cast<int>();
+  }
   if (!skip.is_none()) {
     const std::string s = py::str(skip);
     if (s != "add" && s != "none") throw py::value_error("skip = '" + s + "': expected 'add' or 'none'");
@@ -152,6 +156,9 @@ E choose(const std::string& what, const std::string& value, std::initializer_lis
   throw py::value_error(what + " = '" + value + "': expected one of " + expected);
 }
 
+// A Python number as a float; float()'s own TypeError / ValueError for anything else.
+float number(py::handle v) { return static_cast<float>(double(py::float_(py::reinterpret_borrow<py::object>(v)))); }
+
 struct ReportCounts {
   int valid = 0, too_far = 0, too_close = 0, invalid = 0, sentinel = 0, closer = 0;
   void add(const scan::Report& r) {
@@ -176,7 +183,7 @@ class Hallucinator {
     g.count = count;
     g.range_min = range_min;
     g.range_max = range_max;
-    g.angle_max = angle_max.is_none() ? static_cast<float>(g.angle(count - 1)) : angle_max.cast<float>();
+    g.angle_max = angle_max.is_none() ? static_cast<float>(g.angle(count - 1)) : number(angle_max);
     scan::Options& o = setup.options;
     o.sanitising = choose<scan::Sanitising>("sanitising", sanitising,
                                             {{"rep117", scan::Sanitising::rep117()},
@@ -186,7 +193,7 @@ class Hallucinator {
     o.sanitising.below_range_min = choose<Reading>(
         "below_range_min", below_range_min, {{"too_close", Reading::too_close}, {"no_return", Reading::no_return}});
     if (!no_return_at.is_none())
-      for (py::handle v : no_return_at) o.sanitising.no_return_at(v.cast<float>());
+      for (py::handle v : no_return_at) o.sanitising.no_return_at(number(v));
     o.sanitising.sentinel_tolerance = sentinel_tolerance;
     o.fusion = choose<scan::Fusion>("fusion", fusion,
                                     {{"conservative", scan::Fusion::conservative}, {"raw", scan::Fusion::raw}});
