@@ -64,6 +64,23 @@ class Simulator(unittest.TestCase):
         self.assertEqual(f"{score.baseline:.6f}", m.group(3))
         self.assertNotEqual(m.group(2), m.group(3))
 
+    def test_a_notebook_reproduces_the_model_cards_test_figure(self):
+        # weights/MODEL_CARD.md: "| test (unseen scenes of the default mix) | 12800 | **R** | B |".
+        card = os.path.join(SOURCE_DIR, "weights", "MODEL_CARD.md")
+        weights = os.path.join(SOURCE_DIR, "weights", "default.safetensors")
+        if not os.path.exists(weights):
+            self.skipTest("no shipped model")
+        with open(card) as f:
+            m = re.search(r"^\| test \(unseen scenes of the default mix\) \| (\d+) \| \*\*([0-9.]+)\*\* \| ([0-9.]+) \|",
+                          f.read(), re.M)
+        self.assertIsNotNone(m, f"{card} has no test row in the expected form")
+        test = sim.generate(os.path.join(SOURCE_DIR, "tools", "sim", "recipes", "default.recipe"), splits=["test"])
+        score = evaluate.rmsle(hallucinate.load(weights), test["test"].x, test["test"].y)
+        self.assertEqual(score.samples, int(m.group(1)))
+        digits = len(m.group(2).split(".")[1])
+        self.assertEqual(f"{score.rmsle:.{digits}f}", m.group(2))
+        self.assertEqual(f"{score.baseline:.{digits}f}", m.group(3))
+
     def test_the_demo_scenes(self):
         scenes = sim.demos()
         self.assertGreaterEqual(len(scenes), 10)
