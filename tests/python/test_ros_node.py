@@ -1,12 +1,12 @@
-"""The bag command against the C++ node: hallucinate_node (tools/ros/) run under a roscore on the
-scans of a real CARMEN log must publish exactly the ranges `python3 -m hallucinate.bag` writes for
-the same scans with the node's options. Skipped without ../shared, python3-rospy, roscore or the
+"""The bag command against the nodes: hallucinate_node (tools/ros/) and examples/rospy_node.py, run
+under a roscore on the scans of a real CARMEN log, must publish exactly the ranges
+`python3 -m hallucinate.bag` writes for the same scans with the node's options. Skipped without ../shared, python3-rospy, roscore or the
 node (built when libroscpp-dev is installed)."""
 import os
 import shutil
 import socket
 import subprocess
-import tempfile
+import sys
 import threading
 import time
 import unittest
@@ -63,36 +63,46 @@ class AgainstTheCppNode(test_bag.Bag):
                 p.wait()
         super().tearDownClass()
 
-    def test_the_node_publishes_the_bag_commands_ranges(self):
+    def test_both_nodes_publish_the_bag_commands_ranges(self):
         import rospy
         from sensor_msgs.msg import LaserScan
+        # The rospy example beside the C++ node, under its own name and output topic.
+        example = os.path.join(test_bag.SOURCE_DIR, "examples", "rospy_node.py")
+        log = open(os.path.join(self.dir, "rospy_node.log"), "w")
+        self.processes.append(subprocess.Popen([sys.executable, example, f"_weights:={test_bag.WEIGHTS}",
+                                                "__name:=hallucinate_py", "scan_hallucinated:=/scan_py"],
+                                               stdout=log, stderr=subprocess.STDOUT))
         rospy.init_node("hallucinate_bag_test", anonymous=True, disable_signals=True)
-        replies, arrived = [], threading.Condition()  # in order: rospy renumbers header.seq
+        replies, arrived = {"/scan_hallucinated": [], "/scan_py": []}, threading.Condition()
 
-        def on_reply(msg):
+        def on_reply(msg, topic):  # in order: rospy renumbers header.seq
             with arrived:
-                replies.append(msg)
+                replies[topic].append(msg)
                 arrived.notify_all()
 
-        sub = rospy.Subscriber("/scan_hallucinated", LaserScan, on_reply, queue_size=1000)
+        subs = [rospy.Subscriber(t, LaserScan, on_reply, callback_args=t, queue_size=1000) for t in replies]
         pub = rospy.Publisher("/scan", LaserScan, queue_size=1000)
-        deadline = time.time() + 30
-        while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and time.time() < deadline:
+        deadline = time.time() + 60
+        while (pub.get_num_connections() < 2 or min(s.get_num_connections() for s in subs) == 0) and \
+                time.time() < deadline:
             time.sleep(0.1)
-        self.assertGreater(pub.get_num_connections(), 0, "the node did not subscribe to /scan")
+        self.assertEqual(pub.get_num_connections(), 2, "the two nodes did not both subscribe to /scan")
         inputs = self.read(self.bag, topics=["/scan"])
-        for i, m in enumerate(inputs):  # one at a time: the node's queue holds 10
+        for i, m in enumerate(inputs):  # one at a time: the nodes' queues hold 10
             pub.publish(m.message)
             with arrived:
-                self.assertTrue(arrived.wait_for(lambda: len(replies) > i, timeout=10), f"no reply to scan {i}")
-        sub.unregister()
+                self.assertTrue(arrived.wait_for(lambda: min(len(r) for r in replies.values()) > i, timeout=10),
+                                f"no reply to scan {i}: {[len(r) for r in replies.values()]}")
+        for s in subs:
+            s.unregister()
         pub.unregister()
         expected = self.read(self.node_options_out, topics=["/scan_hallucinated"])
         self.assertEqual(len(expected), len(inputs))
-        for i, (e, got) in enumerate(zip(expected, replies)):
-            self.assertEqual(got.header.stamp, e.message.header.stamp)
-            self.assertEqual(got.header.frame_id, e.message.header.frame_id)
-            self.assertTrue(same_bits(got.ranges, e.message.ranges), f"scan {i}")
+        for topic, got in replies.items():
+            for i, (e, g) in enumerate(zip(expected, got)):
+                self.assertEqual(g.header.stamp, e.message.header.stamp)
+                self.assertEqual(g.header.frame_id, e.message.header.frame_id)
+                self.assertTrue(same_bits(g.ranges, e.message.ranges), f"{topic}: scan {i}")
         # And the node's options give what the sentinel-aware run gave (50 m is beyond range_max).
         theirs = np.array([m.message.ranges for m in self.read(self.out, topics=["/scan_hallucinated"])], np.float32)
         self.assertTrue(same_bits(np.array([e.message.ranges for e in expected], np.float32), theirs))
