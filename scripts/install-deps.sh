@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev doctest-dev libbenchmark-dev python3-torch python3-numpy
           python3-matplotlib libopenblas0-pthread valgrind gzip
-          pybind11-dev python3-pybind11 python3-rosbag python3-rospy python3-sensor-msgs "$@")  # the Python module
+          pybind11-dev python3-pybind11 python3-dev python3-rosbag python3-rospy python3-sensor-msgs "$@")  # the Python module
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

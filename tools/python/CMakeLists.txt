@@ -8,6 +8,13 @@ endif()
 # Debian's interpreter, the one with numpy and rosbag (a pyenv python3 may come first on PATH).
 set(HALLUCINATE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with torch and numpy, for goldens")
 set(PYTHON_EXECUTABLE ${HALLUCINATE_PYTHON})
+# pybind11's own search for Python's headers is REQUIRED: without them it would stop the configure.
+execute_process(COMMAND ${HALLUCINATE_PYTHON} -c "import sysconfig; print(sysconfig.get_path('include'))"
+                OUTPUT_VARIABLE _hl_py_include OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _hl_py_rc)
+if(NOT _hl_py_rc EQUAL 0 OR NOT EXISTS "${_hl_py_include}/Python.h")
+  message(STATUS "hallucinate Python module: no Python.h for ${HALLUCINATE_PYTHON}, not built (apt-get install python3-dev)")
+  return()
+endif()
 find_package(pybind11 CONFIG QUIET)
 if(NOT pybind11_FOUND)
   message(STATUS "hallucinate Python module: pybind11 not found, not built (apt-get install pybind11-dev python3-pybind11)")
