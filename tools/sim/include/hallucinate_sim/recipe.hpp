@@ -57,9 +57,9 @@ struct MixSpec {
 
 struct SplitSpec {
   std::string name, mix;
-  std::string sensor;  // a [sensor NAME], or empty for [sensor]
   long long scenes = 0, scans_per_scene = 0;
   int line = 0;
+  std::string sensor;  // a [sensor NAME], or empty for [sensor]
   std::size_t pairs() const { return static_cast<std::size_t>(scenes * scans_per_scene); }
 };
 
