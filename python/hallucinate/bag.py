@@ -12,10 +12,11 @@ import argparse
 import os
 import sys
 import tempfile
+from typing import Any, Optional
 
 import numpy as np
 
-from . import Hallucinator, load
+from . import Hallucinator, Model, load
 from .weights import default_weights
 
 __all__ = ["hallucinate_bag", "main"]
@@ -29,7 +30,8 @@ def _geometry(msg):
     return (msg.angle_min, msg.angle_max, msg.angle_increment, msg.range_min, msg.range_max, len(msg.ranges))
 
 
-def hallucinate_bag(in_path, out_path, topic, model, out_topic=None, **options):
+def hallucinate_bag(in_path: str, out_path: str, topic: str, model: Model, out_topic: Optional[str] = None,
+                    **options: Any) -> int:
     """Writes OUT as IN plus the hallucinated twin of every LaserScan on `topic`; returns the number of
     scans hallucinated. `options` go to Hallucinator (fusion, overlap, sanitising, no_return_at, ...).
     Raises BagError (one line) and leaves `out_path` as it was on any failure."""

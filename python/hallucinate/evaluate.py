@@ -4,8 +4,11 @@
     score.rmsle, score.baseline                        # the network, and the raw laser (y = x)
 """
 from dataclasses import dataclass
+from typing import Tuple
 
 import numpy as np
+
+from ._core import Model
 
 __all__ = ["Score", "scaled_pair", "rmsle"]
 
@@ -17,7 +20,7 @@ class Score:
     samples: int
 
 
-def scaled_pair(x, y, max_range):
+def scaled_pair(x: np.ndarray, y: np.ndarray, max_range: float) -> Tuple[np.ndarray, np.ndarray]:
     """The trainer's preprocessing: NaN and +inf -> 1, else metres / max_range clamped to [0, 1];
     the target is min(y, x) (an obstacle the laser sees is not farther than the laser says)."""
     def scale(m):
@@ -33,7 +36,7 @@ def _batch_rmsle(yhat, y):
     return float(np.sqrt(np.mean(d * d)))
 
 
-def rmsle(model, x, y, batch=32):
+def rmsle(model: Model, x: np.ndarray, y: np.ndarray, batch: int = 32) -> Score:
     """Score of `model` (hallucinate.load) on laser scans x and ground truth y [count, N] in metres."""
     xs, ys = scaled_pair(x, y, model.max_range)
     if xs.shape != ys.shape or xs.ndim != 2 or xs.shape[0] == 0:

@@ -7,10 +7,11 @@ import gzip
 import math
 import os
 from dataclasses import dataclass, field
+from typing import Any, Tuple
 
 import numpy as np
 
-from . import Hallucinator, carmen_logs
+from . import Hallucinator, Model, carmen_logs
 
 __all__ = ["read_text", "CarmenScans", "read_carmen", "flaser_geometry", "carmen_hallucinator"]
 
@@ -19,7 +20,7 @@ def _open_text(path):
     return gzip.open(path, "rt") if str(path).endswith(".gz") else open(path, "r")
 
 
-def read_text(path):
+def read_text(path: str) -> np.ndarray:
     """The authors' format: one scan per line, whitespace-separated metres, blank and '#' lines
     skipped. A float32 array [scans, beams]; ValueError naming the line if a scan has another beam
     count than the first, or a range is not a number."""
@@ -49,7 +50,7 @@ class CarmenScans:
     lines: list = field(default_factory=list)   # the record's line number in the file (1-based)
 
 
-def read_carmen(path):
+def read_carmen(path: str) -> "CarmenScans":
     """Every FLASER record of a CARMEN log (plain or .gz): `FLASER n r1 .. rn x y theta odom_x odom_y
     odom_theta timestamp host logger_timestamp`. ValueError naming the line for a malformed record."""
     ranges, stamps, poses, lines = [], [], [], []
@@ -75,7 +76,7 @@ def read_carmen(path):
                        np.array(poses, np.float64).reshape(len(poses), 3), os.path.basename(str(path)), lines)
 
 
-def flaser_geometry(count):
+def flaser_geometry(count: int) -> Tuple[float, float, float]:
     """(angle_min, angle_increment, angle_max) [rad] of a FLASER record of `count` beams: from -90 deg,
     1 deg for 180/181 beams, 0.5 deg for 360/361 (as formats::flaser_geometry)."""
     if count in (180, 181):
@@ -87,7 +88,7 @@ def flaser_geometry(count):
     return -0.5 * math.pi, step, -0.5 * math.pi + (count - 1) * step
 
 
-def log_sentinels(name):
+def log_sentinels(name: str) -> Tuple[float, ...]:
     """The "no return" codes of a known real log, by file name ('aces.log.gz' -> (50.0,)); () if unknown."""
     base = os.path.basename(str(name))
     for log, (_, sentinels) in carmen_logs.items():
@@ -96,7 +97,7 @@ def log_sentinels(name):
     return ()
 
 
-def carmen_hallucinator(model, scans, max_range=30.0, **options):
+def carmen_hallucinator(model: Model, scans: CarmenScans, max_range: float = 30.0, **options: Any) -> Hallucinator:
     """A Hallucinator for a CARMEN log's records, configured as the CLI's `--format carmen`: FLASER
     geometry, range_max `max_range` (the CLI's --max-range), REP 117 plus the known log's sentinels."""
     angle_min, step, angle_max = flaser_geometry(scans.ranges.shape[1])

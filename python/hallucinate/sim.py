@@ -12,7 +12,7 @@ import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass
-from typing import Optional
+from typing import Dict, Iterable, Optional
 
 import numpy as np
 
@@ -29,7 +29,7 @@ class Split:
     scene: Optional[np.ndarray] = None  # the scene index per scan (generate only)
 
 
-def simulator():
+def simulator() -> str:
     path = os.environ.get("HALLUCINATE_SIM") or shutil.which("hallucinate-sim")
     if not path or not os.path.exists(path):
         raise FileNotFoundError("hallucinate-sim not found: set HALLUCINATE_SIM or put it on PATH")
@@ -43,7 +43,8 @@ def _run(args):
         raise ValueError(lines[-1] if lines else f"hallucinate-sim exited with {p.returncode}")
 
 
-def generate(recipe, splits=(), beams=None, seed=None):
+def generate(recipe: str, splits: Iterable[str] = (), beams: Optional[int] = None,
+             seed: Optional[int] = None) -> Dict[str, Split]:
     """{split name: Split} for the recipe's splits (all of them, or those named)."""
     with tempfile.TemporaryDirectory() as d:
         args = ["generate", "--recipe", str(recipe), "--out", d, "--quiet"]
@@ -63,7 +64,7 @@ def generate(recipe, splits=(), beams=None, seed=None):
         return out
 
 
-def demos(names=(), beams=None, seed=None):
+def demos(names: Iterable[str] = (), beams: Optional[int] = None, seed: Optional[int] = None) -> Dict[str, Split]:
     """{scene name: Split} of the simulator's demo scenes (one scan each), as scripts/demo.sh draws them."""
     with tempfile.TemporaryDirectory() as d:
         args = ["demos", "--out", d] + [a for n in names for a in ("--name", n)]

@@ -6,7 +6,7 @@ from . import _core
 __all__ = ["default_weights"]
 
 
-def default_weights():
+def default_weights() -> str:
     """$HALLUCINATE_WEIGHTS, else PREFIX/share/hallucinate/default.safetensors next to an installed
     package (PREFIX/lib/python3.X/dist-packages/hallucinate), else the source tree's
     weights/default.safetensors this module was built from."""
