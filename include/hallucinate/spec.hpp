@@ -87,6 +87,10 @@ struct channels_must_be_positive {
 };
 }  // namespace spec_check
 
+// The authors' PyTorch module names: layer l's convolution is convs.<l>, its BatchNorm bns.<l>.
+inline constexpr const char* torch_conv_name = "convs";
+inline constexpr const char* torch_batchnorm_name = "bns";
+
 // One row of a spec's layer table: everything about layer l that the network, the split planner,
 // the loader and the trainer need, derived once from the spec's lists (Spec::layer(l)).
 struct LayerDescription {
@@ -104,8 +108,8 @@ struct LayerDescription {
   constexpr long long multiply_adds() const noexcept {
     return static_cast<long long>(transposed() ? length_in : length_out) * weights();
   }
-  // PyTorch's names: convs.<index>.{weight,bias}, bns.<index>.{weight,bias,running_mean,running_var}.
-  // The weight's shape: Conv1d [out, in, k], ConvTranspose1d [in, out, k]; every other tensor is [out].
+  // PyTorch's tensors: <torch_conv_name>.<index>.{weight,bias} and <torch_batchnorm_name>.<index>.
+  // {weight,bias,running_mean,running_var}. The weight's shape: Conv1d [out, in, k], ConvTranspose1d [in, out, k]; every other tensor is [out].
   constexpr int torch_weight_shape(int d) const noexcept {
     return d == 2 ? kernel : ((d == 0) == transposed() ? in_channels : out_channels);
   }

@@ -28,14 +28,19 @@ constexpr const char* field_names[field_count] = {"weight", "bias", "weight", "b
                                                   "num_batches_tracked"};
 
 // "convs.3.bias" -> layer 3, conv_bias. False for any other name.
+// Removes "<module>." from the front of name; false if name does not start so.
+inline bool strip_module(std::string_view& name, std::string_view module) noexcept {
+  if (name.size() <= module.size() || name.substr(0, module.size()) != module || name[module.size()] != '.') return false;
+  name.remove_prefix(module.size() + 1);
+  return true;
+}
+
 inline bool parse_tensor_name(std::string_view name, int& layer, Field& field) noexcept {
   bool conv;
-  if (name.substr(0, 6) == "convs.") {
+  if (strip_module(name, torch_conv_name)) {
     conv = true;
-    name.remove_prefix(6);
-  } else if (name.substr(0, 4) == "bns.") {
+  } else if (strip_module(name, torch_batchnorm_name)) {
     conv = false;
-    name.remove_prefix(4);
   } else {
     return false;
   }
@@ -86,9 +91,9 @@ Status collect_tensors(const SafetensorsView& file, FoundTensors<S>& found) noex
     if (!json::decode_string(t.name, name, sizeof name, length) ||
         !parse_tensor_name(std::string_view(name, length), l, f)) {
       status = Status::error(StatusCode::unexpected_tensor,
-                             "unexpected tensor '%s': this network has only convs.{0..%d}.{weight,bias} and "
-                             "bns.{0..%d}.{weight,bias,running_mean,running_var,num_batches_tracked}",
-                             shown.text, layers - 1, layers - 1);
+                             "unexpected tensor '%s': this network has only %s.{0..%d}.{weight,bias} and "
+                             "%s.{0..%d}.{weight,bias,running_mean,running_var,num_batches_tracked}",
+                             shown.text, torch_conv_name, layers - 1, torch_batchnorm_name, layers - 1);
     } else if (l >= layers) {
       status = Status::error(StatusCode::unexpected_tensor,
                              "unexpected tensor '%s': this network has %d layers (0..%d); the file's model is deeper",
@@ -120,7 +125,7 @@ Status check_shapes_and_values(const FoundTensors<S>& found) noexcept {
     for (int f = 0; f < bn_count; ++f) {
       if (!found.have[l][f])
         return Status::error(StatusCode::missing_tensor, "tensor '%s.%d.%s' is missing from the file",
-                             f < bn_weight ? "convs" : "bns", l, field_names[f]);
+                             f < bn_weight ? torch_conv_name : torch_batchnorm_name, l, field_names[f]);
       const TensorInfo& t = found.tensor[l][f];
       TensorInfo want;
       want.rank = f == conv_weight ? 3 : 1;

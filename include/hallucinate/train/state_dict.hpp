@@ -98,7 +98,8 @@ std::vector<TensorBytes> state_dict_tensors(const Parameters<S>& p) {
   for_each_layer<S>([&](auto li) {
     constexpr int l = decltype(li)::value;
     using G = Geometry<S, l>;
-    const std::string conv = "convs." + std::to_string(l) + ".", bn = "bns." + std::to_string(l) + ".";
+    const std::string conv = std::string(torch_conv_name) + "." + std::to_string(l) + ".";
+    const std::string bn = std::string(torch_batchnorm_name) + "." + std::to_string(l) + ".";
     std::vector<T> w(static_cast<std::size_t>(G::weights));
     for (int o = 0; o < G::out; ++o)
       for (int i = 0; i < G::in; ++i)
@@ -215,7 +216,8 @@ Status read_state_dict(const io::SafetensorsView& file, Parameters<S>& p) {
     constexpr int l = decltype(li)::value;
     using G = Geometry<S, l>;
     if (!status) return;
-    const std::string conv = "convs." + std::to_string(l) + ".", bn = "bns." + std::to_string(l) + ".";
+    const std::string conv = std::string(torch_conv_name) + "." + std::to_string(l) + ".";
+    const std::string bn = std::string(torch_batchnorm_name) + "." + std::to_string(l) + ".";
     io::TensorInfo info;
     if (file.find(conv + "weight", info)) {
       const auto a = std::uint64_t(G::layer.torch_weight_shape(0)), b = std::uint64_t(G::layer.torch_weight_shape(1));
