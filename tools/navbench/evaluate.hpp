@@ -2,6 +2,7 @@
 // adding up what the fixed planner (rules.hpp) made of each.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,7 +46,7 @@ inline scan::ScanGeometry geometry_of(const sim::LaserSpec& l) {
   return g;
 }
 
-// The ranges row `r` plans on for one scan; false and a message if a model cannot take the geometry.
+// One scenario in one geometry: the ranges `row` gives for its scan, planned on and tallied.
 inline Tally run_case(Row& row, const Case& c, std::size_t g, std::vector<float>& out) {
   const Scan& scan = c.scans[g];
   const std::size_t n = scan.laser.beams;
