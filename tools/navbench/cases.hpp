@@ -56,14 +56,6 @@ struct Rejections {
 
 namespace detail {
 
-// Distance from the segment a-b to the footprint, sampled every 1 cm.
-inline double segment_clearance(sim::Vec2 a, sim::Vec2 b, const sim::Footprint& f) {
-  const int steps = std::max(1, static_cast<int>(std::ceil(sim::norm(b - a) / Rules::path_step)));
-  double best = INFINITY;
-  for (int t = 0; t <= steps; ++t) best = std::min(best, sim::distance_to(f, a + (double(t) / steps) * (b - a)));
-  return best;
-}
-
 // A part the 2D laser cannot see: outside the laser's plane, or glass.
 inline bool hidden_from_laser(const sim::Part& p, const sim::LaserSpec& laser) {
   const bool at_laser = p.z_min <= laser.height && laser.height <= p.z_max;

@@ -48,19 +48,22 @@ inline std::vector<sim::Footprint> true_obstacles(const sim::Scene& s, const sim
   return out;
 }
 
-// Distance from the path's centre line to the nearest footprint, sampled every path_step.
+// Distance from the segment a-b to the footprint, sampled every path_step.
+inline double segment_clearance(sim::Vec2 a, sim::Vec2 b, const sim::Footprint& f) {
+  const int steps = std::max(1, static_cast<int>(std::ceil(sim::norm(b - a) / Rules::path_step)));
+  double best = INFINITY;
+  for (int t = 0; t <= steps; ++t) best = std::min(best, sim::distance_to(f, a + (double(t) / steps) * (b - a)));
+  return best;
+}
+
+// Distance from the path's centre line to the nearest footprint.
 inline double clearance(const planner::Path& path, const std::vector<sim::Footprint>& obstacles) {
   double best = INFINITY;
-  for (std::size_t k = 0; k + 1 < path.points.size(); ++k) {
-    const sim::Vec2 a = path.points[k], b = path.points[k + 1];
-    const int steps = std::max(1, static_cast<int>(std::ceil(sim::norm(b - a) / Rules::path_step)));
-    for (int t = 0; t <= steps; ++t) {
-      const sim::Vec2 p = a + (double(t) / steps) * (b - a);
-      for (const sim::Footprint& f : obstacles) best = std::min(best, sim::distance_to(f, p));
-    }
-  }
-  if (path.points.size() == 1)
-    for (const sim::Footprint& f : obstacles) best = std::min(best, sim::distance_to(f, path.points[0]));
+  const std::vector<sim::Vec2>& p = path.points;
+  if (p.size() == 1)
+    for (const sim::Footprint& f : obstacles) best = std::min(best, sim::distance_to(f, p[0]));
+  for (std::size_t k = 0; k + 1 < p.size(); ++k)
+    for (const sim::Footprint& f : obstacles) best = std::min(best, segment_clearance(p[k], p[k + 1], f));
   return best;
 }
 

@@ -107,9 +107,10 @@ inline std::string chair_variant(const ChairSize& c, const char* where) {
 inline double support_half_span(const TableSize& t) {
   return t.trestle ? 0.5 * t.length - t.panel_inset : 0.5 * t.length - t.leg_inset + t.leg_radius;
 }
-// The robot faces the goal, give or take a few degrees.
-inline Pose2D facing(Vec2 robot, Vec2 goal, Rng& r) {
-  return {robot.x, robot.y, std::atan2(goal.y - robot.y, goal.x - robot.x) + r.uniform(-0.08, 0.08)};
+// The robot at `robot` facing the goal, give or take a few degrees.
+inline void aim(Scene& s, Vec2 robot, Vec2 goal, Rng& r) {
+  s.robot = Pose2D{robot.x, robot.y, std::atan2(goal.y - robot.y, goal.x - robot.x) + r.uniform(-0.08, 0.08)};
+  s.goal = goal;
 }
 
 // ------------------------------------------------------------------ blocked families
@@ -131,8 +132,7 @@ inline std::optional<Scene> table_across_doorway(Rng& r, Styles st) {
   const double edge = g.Wa - gap - t.width;
   const Vec2 robot{edge - r.uniform(0.8, std::min(3.5, edge - 0.6)), g.yd + r.uniform(-0.15, 0.15)};
   const Vec2 goal{g.b0() + r.uniform(1.2, std::min(2.5, g.Wb - 0.6)), g.yd + r.uniform(-0.2, 0.2)};
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   return s;
 }
 
@@ -142,8 +142,7 @@ inline std::optional<Scene> glass_door(Rng& r, Styles) {
   add_door(s, {g.wall_x(), g.yd - 0.5 * g.w}, pi / 2, g.w, 0.0, DoorLeaf::full_glass);  // closed
   const Vec2 robot{g.Wa - r.uniform(1.0, std::min(4.0, g.Wa - 0.6)), g.yd + r.uniform(-0.15, 0.15)};
   const Vec2 goal{g.b0() + r.uniform(1.0, std::min(2.5, g.Wb - 0.6)), g.yd + r.uniform(-0.2, 0.2)};
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   return s;
 }
 
@@ -155,8 +154,7 @@ inline std::optional<Scene> glass_wall(Rng& r, Styles) {
   add_glass_wall(s, {xg, 0}, {xg, D}, 0.08, wall_height, r.chance(0.5) ? r.uniform(0.9, 1.6) : 0.0);
   const Vec2 robot{xg - r.uniform(1.0, std::min(3.5, xg - 0.6)), r.uniform(1.0, D - 1.0)};
   const Vec2 goal{xg + r.uniform(1.0, std::min(2.5, W - xg - 0.6)), robot.y + r.uniform(-0.5, 0.5)};
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   s.free_space = {{0, 0, xg - 0.1, D}, {xg + 0.1, 0, W, D}};
   return s;
 }
@@ -177,8 +175,7 @@ inline std::optional<Scene> table_across_corridor(Rng& r, Styles st) {
   const Vec2 robot{xr, 0.5 * C + r.uniform(-0.2, 0.2)};
   const Vec2 goal{xt + 0.5 * tb.width + r.uniform(1.2, 2.5), 0.5 * C + r.uniform(-0.2, 0.2)};
   if (goal.x > L - (st == Styles::held_out ? C + 0.6 : 0.6)) return std::nullopt;
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   s.free_space = {{0, 0, L, C}};
   return s;
 }
@@ -201,8 +198,7 @@ inline std::optional<Scene> table_end_on(Rng& r, Styles st) {
   const Vec2 goal = P - (0.5 * tb.width / std::cos(theta) + r.uniform(0.6, 1.0)) * v;
   for (Vec2 q : {robot, goal})
     if (q.x < 0.6 || q.x > W - 0.6 || q.y < 0.6 || q.y > D - 0.6) return std::nullopt;
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   s.free_space = {{0, 0, W, D}};
   return s;
 }
@@ -219,8 +215,7 @@ inline std::optional<Scene> free_table(Rng& r, Styles st) {
   add_table(s, {centre.x, centre.y, r.uniform(-pi, pi)}, tb, table_variant(tb, "free"));
   const Vec2 goal = centre + (reach + r.uniform(0.6, 1.4)) * Vec2{std::cos(heading), std::sin(heading)};
   if (goal.x > W - 0.6 || goal.y < 0.6 || goal.y > D - 0.6) return std::nullopt;
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   s.free_space = {{0, 0, W, D}};
   return s;
 }
@@ -236,8 +231,7 @@ inline std::optional<Scene> lone_chair(Rng& r, Styles st) {
   add_chair(s, {centre.x, centre.y, r.uniform(-pi, pi)}, c, chair_variant(c, "alone"));
   const Vec2 goal = centre + r.uniform(0.9, 1.5) * Vec2{std::cos(heading), std::sin(heading)};
   if (goal.x > W - 0.6 || goal.y < 0.6 || goal.y > D - 0.6) return std::nullopt;
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   s.free_space = {{0, 0, W, D}};
   return s;
 }
@@ -274,8 +268,7 @@ inline std::optional<Scene> open_door_free(Rng& r, Styles) {
   open_door(s, r, g);
   const Vec2 robot{g.Wa - r.uniform(1.5, std::min(4.0, g.Wa - 0.6)), g.yd + r.uniform(-0.1, 0.1)};
   const Vec2 goal{g.b0() + r.uniform(1.0, std::min(2.5, g.Wb - 0.6)), g.yd + r.uniform(-0.15, 0.15)};
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   return s;
 }
 
@@ -292,8 +285,7 @@ inline std::optional<Scene> table_beside_doorway(Rng& r, Styles st) {
   add_table(s, p, t, table_variant(t, "beside_doorway"));
   const Vec2 robot{g.Wa - r.uniform(2.2, std::min(4.2, g.Wa - 0.6)), g.yd - side * r.uniform(0.0, 0.15)};
   const Vec2 goal{g.b0() + r.uniform(1.0, std::min(2.5, g.Wb - 0.6)), g.yd + r.uniform(-0.15, 0.15)};
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   return s;
 }
 
@@ -318,8 +310,7 @@ inline std::optional<Scene> tables_beside_path(Rng& r, Styles st) {
   row(t1, C - g1 - 0.5 * t1.width, "beside_path");
   if (both) row(t0, g0 + 0.5 * t0.width, "beside_path");
   const Vec2 robot{xr, lane}, goal{xg, lane + r.uniform(-0.04, 0.04)};
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   s.free_space = {{0, 0, L, C}};
   return s;
 }
@@ -341,8 +332,7 @@ inline std::optional<Scene> chairs_beside_path(Rng& r, Styles st) {
     const Vec2 centre = robot + along * u + (side * (r.uniform(0.42, 0.9) + half)) * n;
     add_chair(s, {centre.x, centre.y, r.uniform(-pi, pi)}, c, chair_variant(c, "beside_path"));
   }
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   s.free_space = {{0, 0, W, D}};
   return s;
 }
@@ -383,8 +373,7 @@ inline std::optional<Scene> clutter_beside_path(Rng& r, Styles) {
       x += d.length + r.uniform(0.2, 0.8);
     }
   }
-  s.robot = facing(robot, goal, r);
-  s.goal = goal;
+  aim(s, robot, goal, r);
   s.free_space = {{0, 0, W, D}};
   return s;
 }
