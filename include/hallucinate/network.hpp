@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "gamma.hpp"
+#include "head.hpp"
 #include "layers/activation.hpp"
 #include "layers/conv_layer.hpp"
 #include "layers/guard.hpp"
@@ -53,6 +54,10 @@ class Network {
   static constexpr int beams = S::beams;
   static constexpr int layer_count = S::layers;
   using Scan = std::array<scalar, static_cast<std::size_t>(beams)>;
+  using head = typename S::head;
+  static constexpr bool distribution = is_distribution_head<head>;
+  // A distributional head's per-beam belief (head.hpp): quantile, probability_within, spread.
+  using Belief = hallucinate::Belief<scalar, head::components, beams>;
   template <int l>
   using layer_type = typename detail::layer_of<S, l>::type;
 
@@ -60,7 +65,10 @@ class Network {
   class Workspace {
     friend class Network;
     typename tuples::activations activations_{};
-    alignas(64) std::array<scalar, static_cast<std::size_t>(beams)> raw_output_{};  // before the head
+    // The last layer's output before the head, position-major (beam i's channels together).
+    alignas(64) std::array<scalar, static_cast<std::size_t>(beams) * S::head_channels> raw_output_{};
+    struct NoBelief {};
+    std::conditional_t<distribution, Belief, NoBelief> belief_{};  // a median's scratch
   };
 
   // Scaled interface, the network's own: beams in [0, 1] (range / max_range) in, [0, 1] out.
@@ -84,6 +92,25 @@ class Network {
   }
   void hallucinate(const scalar* ranges, scalar* hallucinated, Workspace& ws) const noexcept {
     run(ranges, scalar(1) / max_range_, hallucinated, max_range_, ws);
+  }
+
+  // A distributional head's whole belief: scaled (infer_belief) or in metres (hallucinate_belief).
+  // infer and hallucinate above give its median; hallucinate_at_risk the range r_a with
+  // P(true range < r_a) = a (head.hpp's quantile).
+  void infer_belief(const scalar* scaled_in, Belief& belief, Workspace& ws) const noexcept {
+    static_assert(distribution, "hallucinate: infer_belief needs a distributional head (head.hpp)");
+    forward(scaled_in, scalar(1), ws);
+    decode_belief<head, scalar, beams>(ws.raw_output_.data(), scalar(1), belief);
+  }
+  void hallucinate_belief(const scalar* ranges, Belief& belief, Workspace& ws) const noexcept {
+    static_assert(distribution, "hallucinate: hallucinate_belief needs a distributional head (head.hpp)");
+    forward(ranges, scalar(1) / max_range_, ws);
+    decode_belief<head, scalar, beams>(ws.raw_output_.data(), max_range_, belief);
+  }
+  void hallucinate_at_risk(const scalar* ranges, scalar risk, scalar* hallucinated, Workspace& ws) const noexcept {
+    static_assert(distribution, "hallucinate: hallucinate_at_risk needs a distributional head (head.hpp)");
+    hallucinate_belief(ranges, ws.belief_, ws);
+    quantile(ws.belief_, risk, hallucinated);
   }
 
   // Split over several threads: infer_part in split.hpp.
@@ -110,11 +137,19 @@ class Network {
                   "hallucinate: the scan's scalar type differs from the network's");
   }
 
-  void run(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws) const noexcept {
+  void forward(const scalar* in, scalar in_scale, Workspace& ws) const noexcept {
     guard_input<scalar, beams>(in, in_scale, std::get<0>(ws.activations_).row(0));
     wrap_margins<0>(ws);
     run_layer<0>(ws);
-    apply_head<typename S::gamma, scalar, beams>(ws.raw_output_.data(), out_scale, out);
+  }
+  void run(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws) const noexcept {
+    forward(in, in_scale, ws);
+    if constexpr (distribution) {
+      decode_belief<head, scalar, beams>(ws.raw_output_.data(), out_scale, ws.belief_);
+      quantile(ws.belief_, scalar(0.5), out);
+    } else {
+      apply_head<typename S::gamma, scalar, beams>(ws.raw_output_.data(), out_scale, out);
+    }
   }
 
   template <int l>
@@ -123,7 +158,7 @@ class Network {
     const scalar* x = std::get<l>(ws.activations_).row(0);
     constexpr LayerDescription d = S::layer(l);
     if constexpr (d.last) {
-      static_assert(d.out_channels == 1, "hallucinate: the last layer must have one channel");
+      static_assert(d.out_channels == S::head_channels, "hallucinate: the last layer gives the head's channels");
       convolve<false, false>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
     } else {
       scalar* y = std::get<l + 1>(ws.activations_).row(0);

@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "head.hpp"
 #include "layers/geometry.hpp"
 
 namespace hallucinate {
@@ -100,7 +101,7 @@ struct LayerDescription {
   int length_in = 0, length_out = 0;
   Margins margins;       // input rows read outside [0, length_in)
   int skip_source = -1;  // the encoder layer whose output is added to this layer's output, or -1
-  bool last = false;     // the output layer: one channel, no ReLU, then the head
+  bool last = false;     // the output layer: the head's channels, no ReLU, then the head
 
   constexpr bool transposed() const noexcept { return kind == LayerKind::conv_transpose1d; }
   constexpr long long weights() const noexcept { return static_cast<long long>(in_channels) * out_channels * kernel; }
@@ -127,7 +128,8 @@ struct LayerDescription {
 //   EncPad    Conv1d padding per encoder layer
 //   DecPad    ConvTranspose1d padding per decoder layer
 //   OutPad    ConvTranspose1d output_padding per decoder layer
-//   Gamma     std::ratio exponent of the head, y' = clamp(v, 0, 1)^gamma
+//   Gamma     the head (head.hpp): a std::ratio gamma for the paper's point head y' = clamp(v, 0, 1)^gamma,
+//             or LaplaceHead<gamma> / LaplaceMixtureHead<K, gamma> for a per-beam belief
 //   Boundary_ zero padding (a window), or circular (a ring of Beams beams, ring.hpp)
 //   TrainedBeams  the N a weights file's metadata must state: the window N a ring's weights come from
 template <int Beams, class Ch, class EncPad, class DecPad, class OutPad, int Kernel, int Stride,
@@ -135,7 +137,9 @@ template <int Beams, class Ch, class EncPad, class DecPad, class OutPad, int Ker
           int TrainedBeams = Beams>
 struct Spec {
   using scalar = Scalar_;
-  using gamma = std::ratio<Gamma::num, Gamma::den>;
+  using head = head_of_t<Gamma>;
+  using gamma = typename head::gamma;
+  static constexpr int head_channels = head::channels;
   static constexpr int beams = Beams;
   static constexpr int trained_beams = TrainedBeams;
   static constexpr Boundary boundary = Boundary_;
@@ -164,7 +168,7 @@ struct Spec {
   static_assert(DecPad::size == depth, "hallucinate spec: DecPad needs one padding per decoder layer");
   static_assert(OutPad::size == depth, "hallucinate spec: OutPad needs one output_padding per decoder layer");
   static_assert(Kernel >= 1 && Stride >= 1, "hallucinate spec: kernel and stride must be positive");
-  static_assert(Gamma::num > 0, "hallucinate spec: gamma must be positive");
+  static_assert(gamma::num > 0, "hallucinate spec: gamma must be positive");
   static_assert(Beams >= 1, "hallucinate spec: N must be positive");
 
   // The spec's lists, layer by layer.
@@ -174,7 +178,7 @@ struct Spec {
   }
   static constexpr int out_channels(int l) {
     return l < depth ? Ch::values[static_cast<std::size_t>(l)]
-                     : (l == layers - 1 ? 1 : Ch::values[static_cast<std::size_t>(layers - l - 2)]);
+                     : (l == layers - 1 ? head::channels : Ch::values[static_cast<std::size_t>(layers - l - 2)]);
   }
   static constexpr int padding(int l) {
     return l < depth ? EncPad::values[static_cast<std::size_t>(l)]
@@ -289,7 +293,10 @@ using AuthorsSpec = Spec<126, DefaultChannels, EncoderPaddings<3, 2, 2, 2>, Deco
 template <Skip SkipMode = Skip::add, class Gamma = std::ratio<2>, class Scalar = float>
 using PaperSpec = Spec<128, DefaultChannels, EncoderPaddings<2, 2, 2, 2>, DecoderPaddings<2, 2, 2, 2>,
                        OutputPaddings<1, 1, 1, 1>, 5, 2, SkipMode, Gamma, Scalar>;
-// Table I, configuration 0 (skip connections, gamma 2): the shipped model's shape.
+// Table I, configuration 0 (skip connections, gamma 2): the paper's shape and head.
 using DefaultSpec = AuthorsSpec<>;
+// The same encoder and decoder with a per-beam belief (head.hpp).
+using LaplaceSpec = AuthorsSpec<Skip::add, LaplaceHead<std::ratio<2>>>;
+using MixtureSpec = AuthorsSpec<Skip::add, LaplaceMixtureHead<2, std::ratio<2>>>;
 
 }  // namespace hallucinate

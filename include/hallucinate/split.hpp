@@ -114,7 +114,11 @@ struct PartWorkspace {
   static constexpr RowRange share = plan::output[std::size_t(plan::last)];
   static constexpr int first = share.lo, count = share.hi - share.lo + 1;
   typename part_activations<S, Part, Parts, std::make_integer_sequence<int, S::layers>>::type activations{};
-  alignas(64) std::array<typename S::scalar, static_cast<std::size_t>(count)> raw_output{};
+  alignas(64) std::array<typename S::scalar, static_cast<std::size_t>(count) * S::head_channels> raw_output{};
+  struct NoBelief {};
+  std::conditional_t<is_distribution_head<typename S::head>, Belief<typename S::scalar, S::head::components, count>,
+                     NoBelief>
+      belief{};  // a distributional head's median, this part's beams
 };
 
 template <class S, int Parts, class Seq>
@@ -143,7 +147,7 @@ void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) no
   const auto* x = std::get<l>(ws.activations).row(0);
   constexpr LayerDescription d = S::layer(l);
   if constexpr (d.last) {
-    static_assert(PL::out_channels == 1, "hallucinate: the last layer must have one channel");
+    static_assert(PL::out_channels == S::head_channels, "hallucinate: the last layer gives the head's channels");
     convolve<false, false>(layer, x, ws.raw_output.data(), static_cast<decltype(x)>(nullptr));
   } else {
     auto* y = std::get<l + 1>(ws.activations).row(0);
@@ -187,7 +191,12 @@ void infer_part(const Network<S>& net, const typename S::scalar* in, typename S:
   }
   detail::run_part_layer<S, Part, Parts, 0>(net, ws);
   using W = detail::PartWorkspace<S, Part, Parts>;
-  apply_head<typename S::gamma, T, W::count>(ws.raw_output.data(), out_scale, out + W::first);
+  if constexpr (is_distribution_head<typename S::head>) {
+    decode_belief<typename S::head, T, W::count>(ws.raw_output.data(), out_scale, ws.belief);
+    quantile(ws.belief, T(0.5), out + W::first);
+  } else {
+    apply_head<typename S::gamma, T, W::count>(ws.raw_output.data(), out_scale, out + W::first);
+  }
 }
 
 }  // namespace hallucinate

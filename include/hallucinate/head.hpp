@@ -1,0 +1,212 @@
+// The output head: what the last layer's channels say about each beam, chosen in the spec at compile
+// time. Spec's Gamma argument is either a std::ratio (the paper's point head with that gamma) or one
+// of the heads below.
+//
+//   PointHead<Gamma>            1 channel:  y = clamp(v, 0, 1)^gamma, the paper's head
+//   LaplaceHead<Gamma>          2 channels: a Laplace belief over the true range (location, scale)
+//   LaplaceMixtureHead<K,Gamma> 3K channels: K Laplace hypotheses per beam with weights (K >= 2), e.g.
+//                               a near one (a table top the laser passes under) and a far one (the
+//                               wall the laser sees), instead of one value between them
+//
+// Channel order of the last layer (PyTorch's output [batch, C, N]): the K locations, then the K
+// scales, then (mixtures only) the K weight logits. From the raw channel values v:
+//   location_k = clamp(v_k, 0, 1)^gamma          (the point head's formula, so a point model's last
+//                                                 layer starts a distributional one)
+//   scale_k    = min_scale + softplus(v_{K+k})   softplus(s) = max(s, 0) + log1p(exp(-|s|))
+//   weight_k   = softmax(v_{2K..3K-1})_k         (1 for a single Laplace)
+// Every belief is over the scaled true range (range / max_range); in metres both location and scale
+// are multiplied by max_range. python/hallucinate_ref/heads.py is the PyTorch reference of the same.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <ratio>
+#include <type_traits>
+
+#include "gamma.hpp"
+
+namespace hallucinate {
+
+enum class HeadKind { point, laplace, laplace_mixture };
+
+template <class Gamma = std::ratio<2>>
+struct PointHead {
+  static constexpr HeadKind kind = HeadKind::point;
+  static constexpr int components = 1;
+  static constexpr int channels = 1;
+  using gamma = std::ratio<Gamma::num, Gamma::den>;
+};
+
+template <class Gamma = std::ratio<2>>
+struct LaplaceHead {
+  static constexpr HeadKind kind = HeadKind::laplace;
+  static constexpr int components = 1;
+  static constexpr int channels = 2;
+  using gamma = std::ratio<Gamma::num, Gamma::den>;
+};
+
+template <int K, class Gamma = std::ratio<2>>
+struct LaplaceMixtureHead {
+  static_assert(K >= 2, "hallucinate: a mixture head needs K >= 2 components (K = 1 is LaplaceHead)");
+  static constexpr HeadKind kind = HeadKind::laplace_mixture;
+  static constexpr int components = K;
+  static constexpr int channels = 3 * K;
+  using gamma = std::ratio<Gamma::num, Gamma::den>;
+};
+
+// The names a weights file's metadata uses ("head", and "components" for a mixture).
+constexpr const char* head_name(HeadKind k) noexcept {
+  return k == HeadKind::point ? "point" : k == HeadKind::laplace ? "laplace" : "laplace_mixture";
+}
+
+namespace detail {
+template <class T>
+struct is_ratio : std::false_type {};
+template <std::intmax_t N, std::intmax_t D>
+struct is_ratio<std::ratio<N, D>> : std::true_type {};
+template <class H, class = void>
+struct head_of {
+  static_assert(is_ratio<H>::value, "hallucinate spec: the head argument must be a std::ratio (gamma) or a head");
+  using type = PointHead<H>;
+};
+template <class H>
+struct head_of<H, std::void_t<decltype(H::kind)>> {
+  using type = H;
+};
+}  // namespace detail
+// The head a spec's Gamma argument names.
+template <class H>
+using head_of_t = typename detail::head_of<H>::type;
+
+template <class H>
+inline constexpr bool is_distribution_head = H::kind != HeadKind::point;
+
+// The smallest scale a belief may have (scaled units; 7.3 mm at 30 m): keeps the likelihood finite
+// where the laser is exactly right. A power of two, so it is the same number in float and double.
+inline constexpr double min_scale = 1.0 / 4096.0;
+
+template <class T>
+inline T softplus(T s) noexcept {
+  return (s > T(0) ? s : T(0)) + std::log1p(std::exp(-std::fabs(s)));
+}
+
+// Per-beam belief over the true range, K components, N beams, in the units of the call that made
+// it (scaled, or metres). `upper` is what no true range exceeds there: 1 scaled, max_range in metres.
+template <class T, int K, int N>
+struct Belief {
+  static constexpr int components = K;
+  static constexpr int beams = N;
+  using Beam = std::array<T, static_cast<std::size_t>(N)>;
+  std::array<Beam, static_cast<std::size_t>(K)> location{}, scale{}, weight{};
+  T upper = T(1);
+};
+
+// raw: the last layer's output, position-major (beam i's C channels at raw[i * C]).
+template <class H, class T, int N>
+inline void decode_belief(const T* raw, T unit, Belief<T, H::components, N>& b) noexcept {
+  static_assert(is_distribution_head<H>, "hallucinate: decode_belief needs a distributional head");
+  constexpr int K = H::components, C = H::channels;
+  b.upper = unit;
+  for (int i = 0; i < N; ++i) {
+    const T* v = raw + static_cast<std::ptrdiff_t>(i) * C;
+    T logits_max = T(0);
+    if constexpr (K > 1) {
+      logits_max = v[2 * K];
+      for (int k = 1; k < K; ++k) logits_max = v[2 * K + k] > logits_max ? v[2 * K + k] : logits_max;
+    }
+    T total = T(0);
+    for (int k = 0; k < K; ++k) {
+      T c = v[k] > T(0) ? v[k] : T(0);  // NaN -> 0, as the point head
+      c = c < T(1) ? c : T(1);
+      b.location[k][i] = gamma_power<typename H::gamma>(c) * unit;
+      b.scale[k][i] = (T(min_scale) + softplus(v[K + k])) * unit;
+      const T e = K > 1 ? std::exp(v[2 * K + k] - logits_max) : T(1);
+      b.weight[k][i] = e;
+      total += e;
+    }
+    for (int k = 0; k < K; ++k) b.weight[k][i] /= total;
+  }
+}
+
+namespace detail {
+// One Laplace component's P(true range < r).
+template <class T>
+inline T laplace_cdf(T r, T mu, T b) noexcept {
+  const T z = (r - mu) / b;
+  return z < T(0) ? T(0.5) * std::exp(z) : T(1) - T(0.5) * std::exp(-z);
+}
+// One component's a-quantile (a in (0, 1)).
+template <class T>
+inline T laplace_quantile(T a, T mu, T b) noexcept {
+  return a < T(0.5) ? mu + b * std::log(T(2) * a) : mu - b * std::log(T(2) * (T(1) - a));
+}
+template <class T>
+inline T clamp_to(T v, T lo, T hi) noexcept {
+  v = v > lo ? v : lo;  // NaN -> lo
+  return v < hi ? v : hi;
+}
+}  // namespace detail
+
+// The bisection steps of a mixture's quantile: one per mantissa bit, the same for every input.
+template <class T>
+inline constexpr int quantile_steps = std::numeric_limits<T>::digits;
+
+// P(true range < r) on beam i.
+template <class T, int K, int N>
+inline T cumulative(const Belief<T, K, N>& b, int i, T r) noexcept {
+  T p = T(0);
+  for (int k = 0; k < K; ++k) p += b.weight[k][i] * detail::laplace_cdf(r, b.location[k][i], b.scale[k][i]);
+  return p;
+}
+
+// The range r_a per beam with P(true range < r_a) = a, clamped to [0, upper]: a = 0.5 is the median,
+// a = 0.05 a conservative range (the truth is nearer only 5 % of the time). a is clamped into
+// [1e-6, 1 - 1e-6]; callers validate it where it is configured. A mixture's quantile lies between its
+// components' quantiles; bisection there takes quantile_steps steps for every beam.
+template <class T, int K, int N>
+inline void quantile(const Belief<T, K, N>& b, T a, T* out) noexcept {
+  a = detail::clamp_to(a, T(1e-6), T(1) - T(1e-6));
+  for (int i = 0; i < N; ++i) {
+    T lo = detail::laplace_quantile(a, b.location[0][i], b.scale[0][i]), hi = lo;
+    for (int k = 1; k < K; ++k) {
+      const T q = detail::laplace_quantile(a, b.location[k][i], b.scale[k][i]);
+      lo = q < lo ? q : lo;
+      hi = q > hi ? q : hi;
+    }
+    if constexpr (K > 1) {
+      for (int s = 0; s < quantile_steps<T>; ++s) {
+        const T mid = T(0.5) * (lo + hi);
+        const bool below = cumulative(b, i, mid) < a;
+        lo = below ? mid : lo;
+        hi = below ? hi : mid;
+      }
+    }
+    out[i] = detail::clamp_to(T(0.5) * (lo + hi), T(0), b.upper);
+  }
+}
+
+// P(an obstacle lies nearer than d on beam i) = P(true range < d), for d in the belief's units.
+template <class T, int K, int N>
+inline void probability_within(const Belief<T, K, N>& b, T d, T* out) noexcept {
+  for (int i = 0; i < N; ++i) out[i] = detail::clamp_to(cumulative(b, i, d), T(0), T(1));
+}
+
+// The belief's standard deviation per beam (a Laplace's is sqrt(2) scale; a mixture's includes how
+// far apart its hypotheses are): the "spread" a planner can keep away from.
+template <class T, int K, int N>
+inline void spread(const Belief<T, K, N>& b, T* out) noexcept {
+  for (int i = 0; i < N; ++i) {
+    T mean = T(0), second = T(0);
+    for (int k = 0; k < K; ++k) {
+      const T w = b.weight[k][i], mu = b.location[k][i], s = b.scale[k][i];
+      mean += w * mu;
+      second += w * (T(2) * s * s + mu * mu);
+    }
+    const T var = second - mean * mean;
+    out[i] = std::sqrt(var > T(0) ? var : T(0));
+  }
+}
+
+}  // namespace hallucinate
