@@ -23,6 +23,7 @@ hallucinate_scan_test(scan_ring_test scan/ring_test.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(scan_ring_test PRIVATE Threads::Threads)
 hallucinate_scan_test(scan_formats_test scan/formats_test.cpp)
+hallucinate_scan_test(scan_risk_test scan/risk_test.cpp)
 
 # Every scan of the real CARMEN logs, in a binary of its own (it replaces the global operator new).
 # The logs are gzip files in ../shared: a fixture unpacks them with gzip into the build tree.

@@ -2,7 +2,7 @@
 # N = 126 and 128 behind one interface) that the planner figure and the ROS node share.
 
 add_library(hallucinate_runtime STATIC
-  models_authors_add.cpp models_authors_none.cpp models_paper_add.cpp models_paper_none.cpp
+  models_authors_add.cpp models_authors_none.cpp models_paper_add.cpp models_paper_none.cpp models_heads.cpp
   weights.cpp scans.cpp npy.cpp svg.cpp files.cpp)
 target_include_directories(hallucinate_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hallucinate_runtime PUBLIC hallucinate::hallucinate PRIVATE hallucinate_warnings)

@@ -1,5 +1,6 @@
 // hallucinate: laser scans in, the distance to the nearest obstacle the robot could hit out (per beam),
 // in the input's format. Exit status: 0 success, 1 bad input / weights / files, 2 bad command line.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -114,18 +115,27 @@ int main(int argc, char** argv) {
   }
   options.fusion = o.raw ? scan::Fusion::raw : scan::Fusion::conservative;
   options.overlap = o.overlap;
+  const bool distribution = model->shape().head != HeadKind::point;
+  if (!distribution && (o.risk || !o.spread.empty()))
+    return fail(std::string(o.risk ? "--risk" : "--spread") + " needs a distributional head; '" + weights +
+                "' is a point model (" + describe(model->shape()) + ")");
+  if (o.risk) options.risk = static_cast<float>(*o.risk);
   if (const Status s = model->configure(geometry, options); !s)
     return fail(name + ": " + s.message());
 
   // 3. Every scan, then every output at once.
-  std::vector<float> out(table.ranges.size());
+  std::vector<float> out(table.ranges.size()), spread(o.spread.empty() ? 0 : table.ranges.size());
   long closer = 0;  // beams where the output is nearer than the laser: the obstacles it missed
-  for (int i = 0; i < table.scans(); ++i)
-    closer += model->process(table.scan(i), out.data() + static_cast<std::size_t>(i) * table.beams).closer;
+  for (int i = 0; i < table.scans(); ++i) {
+    const std::size_t at = static_cast<std::size_t>(i) * table.beams;
+    closer += model->process(table.scan(i), out.data() + at).closer;
+    if (!spread.empty()) std::copy(model->spread(), model->spread() + table.beams, spread.data() + at);
+  }
 
   PendingFiles files;
   const std::string text = write_scans(table, out);
   if (o.output != "-" && !files.add(o.output, text, error)) return fail(error);
+  if (!o.spread.empty() && !files.add(o.spread, write_scans(table, spread), error)) return fail(error);
   if (!o.svg.empty()) {
     for (int i = 0; i < table.scans(); ++i) {
       ScanPicture p;

@@ -11,11 +11,14 @@
 
 namespace hallucinate::cli {
 
-// What selects a compiled spec: N, skip mode and gamma = gamma_num / gamma_den.
+// What selects a compiled spec: N, skip mode, gamma = gamma_num / gamma_den, and the head (head.hpp;
+// the distributional heads are compiled for the authors' shape, skip add, gamma 2).
 struct ModelShape {
   int beams = 126;
   Skip skip = Skip::add;
   int gamma_num = 2, gamma_den = 1;
+  HeadKind head = HeadKind::point;
+  int components = 1;  // a mixture's K
 };
 
 // One loaded network plus the scan pipeline (windows, blending, fusion) of its spec.
@@ -31,6 +34,10 @@ class Model {
   virtual scan::Report process(const float* ranges, float* out) = 0;
   // The network's own interface on one window of beams() scaled values (no windows, no fusion).
   virtual void infer(const float* scaled_in, float* scaled_out) = 0;
+  // A distributional head's per-beam spread [m] and P(obstacle within options.within_distance) after
+  // process(), one per input beam of laser 0; nullptr for a point head.
+  virtual const float* spread() const { return nullptr; }
+  virtual const float* probability_within() const { return nullptr; }
 };
 
 // "126 beams, skip add, gamma 1/2": for messages.
@@ -44,5 +51,6 @@ std::unique_ptr<Model> make_authors_add(int gamma_num, int gamma_den);
 std::unique_ptr<Model> make_authors_none(int gamma_num, int gamma_den);
 std::unique_ptr<Model> make_paper_add(int gamma_num, int gamma_den);
 std::unique_ptr<Model> make_paper_none(int gamma_num, int gamma_den);
+std::unique_ptr<Model> make_distribution(HeadKind head, int components);  // nullptr if not compiled
 
 }  // namespace hallucinate::cli

@@ -29,6 +29,14 @@ class ModelImpl final : public Model {
   }
   scan::Report process(const float* ranges, float* out) override { return pipeline_.process(ranges, out, *ws_); }
   void infer(const float* scaled_in, float* scaled_out) override { net_.infer(scaled_in, scaled_out, ws_net_); }
+  const float* spread() const override {
+    if constexpr (Net::distribution) return ws_->spread(0);
+    return nullptr;
+  }
+  const float* probability_within() const override {
+    if constexpr (Net::distribution) return ws_->probability_within(0);
+    return nullptr;
+  }
 
  private:
   ModelShape shape_;

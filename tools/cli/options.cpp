@@ -9,7 +9,7 @@ namespace hallucinate::cli {
 const char* usage() {
   return "usage: hallucinate [--weights FILE] [--format text|carmen|npy] [--output FILE] [--mode fused|raw]\n"
          "                   [--fov DEG] [--resolution DEG] [--max-range M] [--beams N --skip none|add --gamma G]\n"
-         "                   [--svg FILE] [--truth FILE] [--overlap BEAMS] [--verbose] [INPUT]\n"
+         "                   [--svg FILE] [--truth FILE] [--overlap BEAMS] [--risk A] [--spread FILE] [--verbose] [INPUT]\n"
          "Reads laser scans (INPUT or '-' for stdin; default stdin), writes the ranges to the nearest obstacle\n"
          "at any height the robot could hit, in the input's format. See docs/cli.md.\n";
 }
@@ -121,6 +121,17 @@ bool parse_options(int argc, char** argv, Options& o, std::string& error) {
         error = std::string("--overlap '") + v + "' is not a number of beams >= 0";
         return false;
       }
+    } else if (arg == "--risk") {
+      double a = 0;
+      if (!value(v)) return false;
+      if (!to_double(v, a) || !(a >= 0.001 && a <= 0.999)) {
+        error = std::string("--risk '") + v + "': a probability in [0.001, 0.999] (0.5: the median, 0.05: conservative)";
+        return false;
+      }
+      o.risk = a;
+    } else if (arg == "--spread") {
+      if (!value(v)) return false;
+      o.spread = v;
     } else if (arg.size() > 1 && arg[0] == '-') {
       error = "unknown option '" + arg + "'";
       return false;

@@ -20,6 +20,8 @@ struct Options {
   std::string svg;                    // picture file (per scan: NAME_0001.svg, ... when several)
   std::string truth;                  // ground truth in the input's format, for the pictures
   int overlap = -1;                   // beams shared by neighbouring windows; -1: half a window
+  std::optional<double> risk;         // distributional heads: fuse r_a (unset: the median, 0.5)
+  std::string spread;                 // distributional heads: the per-beam spread [m], in the input's format
   std::string input = "-";
   bool help = false;
   bool verbose = false;               // a one-line summary on stderr

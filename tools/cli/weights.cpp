@@ -22,11 +22,22 @@ namespace hallucinate::cli {
 
 std::string describe(const ModelShape& s) {
   std::string g = std::to_string(s.gamma_num) + (s.gamma_den == 1 ? "" : "/" + std::to_string(s.gamma_den));
-  return std::to_string(s.beams) + " beams, skip " + (s.skip == Skip::add ? "add" : "none") + ", gamma " + g;
+  std::string head;
+  if (s.head == HeadKind::laplace) head = ", laplace head";
+  if (s.head == HeadKind::laplace_mixture) head = ", mixture of " + std::to_string(s.components) + " laplace";
+  return std::to_string(s.beams) + " beams, skip " + (s.skip == Skip::add ? "add" : "none") + ", gamma " + g + head;
 }
 
 std::unique_ptr<Model> make_model(const ModelShape& shape, std::string& error) {
   std::unique_ptr<Model> m;
+  if (shape.head != HeadKind::point) {
+    if (shape.beams == 126 && shape.skip == Skip::add && shape.gamma_num == 2 && shape.gamma_den == 1)
+      m = make_distribution(shape.head, shape.components);
+    if (!m)
+      error = "no compiled network for " + describe(shape) +
+              " (distributional heads: 126 beams, skip add, gamma 2, laplace or a mixture of 2)";
+    return m;
+  }
   if (shape.beams == 126) m = shape.skip == Skip::add ? make_authors_add(shape.gamma_num, shape.gamma_den)
                                                       : make_authors_none(shape.gamma_num, shape.gamma_den);
   else if (shape.beams == 128) m = shape.skip == Skip::add ? make_paper_add(shape.gamma_num, shape.gamma_den)
@@ -114,6 +125,22 @@ std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& fla
   if (!parse_gamma(*gamma, shape.gamma_num, shape.gamma_den)) {
     error = "weights '" + path + "': gamma '" + *gamma + "' is not one of Table I's (1/2, 1, 2, 4)";
     return nullptr;
+  }
+  if (auto h = meta("head")) {
+    if (*h == "laplace") {
+      shape.head = HeadKind::laplace;
+    } else if (*h == "laplace_mixture") {
+      shape.head = HeadKind::laplace_mixture;
+      const auto k = meta("components");
+      shape.components = k ? std::atoi(k->c_str()) : 0;
+      if (shape.components < 2) {
+        error = "weights '" + path + "': a laplace_mixture head needs metadata components >= 2";
+        return nullptr;
+      }
+    } else if (*h != "point") {
+      error = "weights '" + path + "': metadata head = '" + *h + "'; expected point, laplace or laplace_mixture";
+      return nullptr;
+    }
   }
   std::unique_ptr<Model> model = make_model(shape, error);
   if (!model) {

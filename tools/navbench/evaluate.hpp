@@ -19,6 +19,7 @@ struct Row {
   std::string name;
   Kind kind = Kind::laser;
   std::unique_ptr<cli::Model> model;
+  float risk = 0.5f;  // a distributional model's risk level a: it fuses r_a (head.hpp)
 };
 
 struct Tally {
@@ -78,8 +79,10 @@ inline Status evaluate(std::vector<Row>& rows, const std::vector<Case>& cases, R
     options.sanitising = scan::Sanitising::authors_training();  // the simulator writes the authors' NaN / inf
     for (std::size_t r = 0; r < rows.size(); ++r) {
       Row& row = rows[r];
-      if (row.kind == Row::Kind::model)
+      if (row.kind == Row::Kind::model) {
+        options.risk = row.risk;
         if (const Status s = row.model->configure(geometry_of(cases.front().scans[g].laser), options); !s) return s;
+      }
       results[r][g].reserve(cases.size());
       for (const Case& c : cases) results[r][g].push_back(run_case(row, c, g, out));
     }

@@ -24,11 +24,12 @@ using namespace hallucinate::navbench;
 namespace {
 
 const char* usage =
-    "usage: hallucinate-navbench [--weights FILE [--name NAME]]... [--no-default-models] [--seed N]\n"
+    "usage: hallucinate-navbench [--weights FILE [--name NAME] [--risk A,B,...]]... [--no-default-models] [--seed N]\n"
     "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
     "                            [--real-logs DIR]\n"
     "Rows: the raw laser, the ground truth, the shipped model and the paper's configuration\n"
-    "(weights/paper_config0.safetensors), then every --weights FILE (named NAME or by the file).\n"
+    "(weights/paper_config0.safetensors), then every --weights FILE (named NAME or by the file); a\n"
+    "distributional model gives one row per --risk level a (it fuses r_a; default the median).\n"
     "--per-family N draws N scenarios of every family and style (default: 40 / 64 seen blocked / free,\n"
     "30 / 50 held out). --markdown FILE also writes the tables there; --scenarios DIR writes the scenarios\n"
     "(scans, robot poses, goals, true footprints) into DIR; --draw DIR draws the first scenario of every\n"
@@ -253,7 +254,11 @@ void write_scenarios(const std::string& dir, const std::vector<Case>& cases) {
 }
 
 int run(int argc, char** argv) {
-  std::vector<std::pair<std::string, std::string>> models;  // name, file
+  struct Weights {
+    std::string name, file;
+    std::vector<float> risks;  // empty: the model's default (the median for a distributional head)
+  };
+  std::vector<Weights> models;
   bool defaults = true;
   std::uint64_t seed = 2026;
   int per_family = 0;
@@ -277,10 +282,24 @@ int run(int argc, char** argv) {
       return 0;
     } else if (a == "--weights") {
       const std::string f = value("a weights file");
-      models.push_back({f.substr(f.find_last_of('/') + 1), f});
+      models.push_back({f.substr(f.find_last_of('/') + 1), f, {}});
     } else if (a == "--name") {
       if (models.empty() || i + 1 >= argc) throw std::runtime_error("--name NAME follows the --weights FILE it names");
-      models.back().first = value("a name");
+      models.back().name = value("a name");
+    } else if (a == "--risk") {
+      if (models.empty() || i + 1 >= argc) throw std::runtime_error("--risk A[,B...] follows the --weights FILE it applies to");
+      const std::string list = value("risk levels");
+      std::size_t at = 0;
+      while (at <= list.size()) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        const std::string one = list.substr(at, comma - at);
+        char* end = nullptr;
+        const double r = std::strtod(one.c_str(), &end);
+        if (one.empty() || *end != '\0' || !(r >= 0.001 && r <= 0.999))
+          throw std::runtime_error("--risk '" + one + "' is not a probability in [0.001, 0.999]");
+        models.back().risks.push_back(static_cast<float>(r));
+        at = comma + 1;
+      }
     } else if (a == "--no-default-models") {
       defaults = false;
     } else if (a == "--seed") {
@@ -302,16 +321,23 @@ int run(int argc, char** argv) {
   std::vector<Row> rows;
   rows.push_back({"raw laser", Row::Kind::laser, nullptr});
   rows.push_back({"ground truth", Row::Kind::truth, nullptr});
-  std::vector<std::pair<std::string, std::string>> all = models;
+  std::vector<Weights> all = models;
   if (defaults) {
-    all.insert(all.begin(), {"paper's configuration", HALLUCINATE_PAPER_WEIGHTS});
-    all.insert(all.begin(), {"shipped model", cli::default_weights_path(argv[0])});
+    all.insert(all.begin(), {"paper's configuration", HALLUCINATE_PAPER_WEIGHTS, {}});
+    all.insert(all.begin(), {"shipped model", cli::default_weights_path(argv[0]), {}});
   }
-  for (const auto& [name, file] : all) {
-    std::string error;
-    auto model = cli::load_model(file, {}, error);
-    if (!model) throw std::runtime_error(error);
-    rows.push_back({name, Row::Kind::model, std::move(model)});
+  for (const Weights& w : all) {
+    const std::vector<float> risks = w.risks.empty() ? std::vector<float>{0.5f} : w.risks;
+    for (const float risk : risks) {
+      std::string error;
+      auto model = cli::load_model(w.file, {}, error);
+      if (!model) throw std::runtime_error(error);
+      if (!w.risks.empty() && model->shape().head == HeadKind::point)
+        throw std::runtime_error("--risk needs a distributional head; '" + w.file + "' is a point model");
+      char suffix[32];
+      std::snprintf(suffix, sizeof suffix, " a=%g", double(risk));
+      rows.push_back({w.risks.empty() ? w.name : w.name + suffix, Row::Kind::model, std::move(model), risk});
+    }
   }
 
   CaseCounts counts;

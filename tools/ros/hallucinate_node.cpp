@@ -1,9 +1,13 @@
 // hallucinate_node (ROS 1): subscribes to a sensor_msgs/LaserScan topic and publishes the hallucinated
 // scan with the same header and geometry, so a costmap or local planner downstream sees the table tops
-// and glass the laser misses. Topics: `scan` in, `scan_hallucinated` out (remap as usual).
+// and glass the laser misses. Topics: `scan` in, `scan_hallucinated` out (remap as usual); with a
+// distributional model (head.hpp) also `scan_spread`: a LaserScan of the same header and geometry
+// whose ranges are each beam's spread [m] (the belief's standard deviation), not distances, so that no
+// costmap mistakes it for a scan it should mark; the driver's intensities stay in scan_hallucinated.
 // Parameters (private): ~weights (default: the shipped model), ~mode (fused | raw), ~overlap (beams
-// shared by neighbouring windows, -1: half a window), ~beams / ~skip / ~gamma (for a weights file
-// without metadata).
+// shared by neighbouring windows, -1: half a window), ~risk (distributional models: the level a of the
+// fused range r_a, P(obstacle nearer than r_a) = a; default 0.5, the median), ~beams / ~skip / ~gamma
+// (for a weights file without metadata).
 #include <memory>
 #include <string>
 
@@ -22,6 +26,8 @@ class Node {
        hallucinate::scan::Options options)
       : model_(std::move(model)), options_(options) {
     publisher_ = nh.advertise<sensor_msgs::LaserScan>("scan_hallucinated", 10);
+    if (model_->shape().head != hallucinate::HeadKind::point)
+      spread_publisher_ = nh.advertise<sensor_msgs::LaserScan>("scan_spread", 10);
     subscriber_ = nh.subscribe("scan", 10, &Node::on_scan, this);
     (void)private_nh;
   }
@@ -44,13 +50,19 @@ class Node {
     sensor_msgs::LaserScan out = *in;  // header, angles, times, limits, intensities: all as they came
     model_->process(in->ranges.data(), out.ranges.data());
     publisher_.publish(out);
+    if (const float* spread = model_->spread()) {
+      sensor_msgs::LaserScan s = *in;
+      s.ranges.assign(spread, spread + in->ranges.size());
+      s.intensities.clear();
+      spread_publisher_.publish(s);
+    }
   }
 
   std::unique_ptr<hallucinate::cli::Model> model_;
   hallucinate::scan::Options options_;
   hallucinate::scan::ScanGeometry geometry_{};
   bool configured_ = false;
-  ros::Publisher publisher_;
+  ros::Publisher publisher_, spread_publisher_;
   ros::Subscriber subscriber_;
 };
 
@@ -61,10 +73,12 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh, private_nh("~");
   std::string weights, mode, skip, gamma;
   int overlap = -1, beams = 0;
+  double risk = 0.5;
   private_nh.param<std::string>("weights", weights, hallucinate::cli::default_weights_path(argv[0]));
   private_nh.param<std::string>("mode", mode, "fused");
   private_nh.param("overlap", overlap, -1);
   private_nh.param("beams", beams, 0);
+  const bool risk_given = private_nh.getParam("risk", risk);
   private_nh.param<std::string>("skip", skip, "");
   private_nh.param<std::string>("gamma", gamma, "");
   if (mode != "fused" && mode != "raw") {
@@ -84,6 +98,16 @@ int main(int argc, char** argv) {
   hallucinate::scan::Options options;  // REP 117: NaN invalid, +inf no return, -inf too close
   options.fusion = mode == "raw" ? hallucinate::scan::Fusion::raw : hallucinate::scan::Fusion::conservative;
   options.overlap = overlap;
+  if (risk_given && model->shape().head == hallucinate::HeadKind::point) {
+    ROS_FATAL("hallucinate: ~risk needs a distributional model; %s is a point model (%s)", weights.c_str(),
+              hallucinate::cli::describe(model->shape()).c_str());
+    return 2;
+  }
+  if (!(risk >= 0.001 && risk <= 0.999)) {
+    ROS_FATAL("hallucinate: ~risk %g: a probability in [0.001, 0.999] (0.5: the median)", risk);
+    return 2;
+  }
+  options.risk = static_cast<float>(risk);
   ROS_INFO("hallucinate: %s, %s mode, weights %s", hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(),
            weights.c_str());
   Node node(nh, private_nh, std::move(model), options);

@@ -38,6 +38,10 @@ struct Options {
   double ring_start = -pi;                 // [rad] robot-frame angle of ring beam 0
   Reading unseen = Reading::no_return;     // ring beams that no laser covers
   float horizon = 0;                       // [m] ignore hallucinations at or beyond; 0: min(range_max, s)
+  // Distributional heads (head.hpp) only; a point head takes the defaults.
+  float risk = 0.5f;            // a: the range fused is r_a, P(true range < r_a) = a (0.5 the median,
+                                // 0.05 conservative: the obstacle is nearer only 5 % of the time)
+  float within_distance = 0.0f;  // [m] Workspace::probability_within() is P(obstacle nearer); 0: off
 };
 
 // What one process() call saw.
@@ -78,6 +82,8 @@ class Hallucinator {
     static constexpr int count = 0;  // the ring is one pass, no window
   };
   using Windows = std::conditional_t<ring_network, NoWindows, WindowPlan<scalar, Net::beams, MaxBeams>>;
+  // A distributional head also gives each beam's spread and P(obstacle within within_distance).
+  static constexpr bool distribution = Net::distribution;
 
   // One per thread: the network's activations and every per-scan buffer.
   class Workspace {
@@ -89,6 +95,18 @@ class Hallucinator {
     const scalar* network_input() const noexcept { return grid_in_.data(); }
     // The blended network output on the grid [m].
     const scalar* network_output() const noexcept { return grid_out_.data(); }
+    // Distributional heads, after process(): each input beam's spread [m] (the belief's standard
+    // deviation) and P(an obstacle nearer than options.within_distance); windows are blended as the
+    // ranges are (quantiles, spreads and probabilities averaged with the window weights), and a beam
+    // that overlaps several grid beams takes the largest spread and probability among them.
+    const scalar* spread(int laser = 0) const noexcept {
+      static_assert(distribution, "hallucinate: spread() needs a distributional head (head.hpp)");
+      return belief_.spread.data() + offset_[at(laser)];
+    }
+    const scalar* probability_within(int laser = 0) const noexcept {
+      static_assert(distribution, "hallucinate: probability_within() needs a distributional head (head.hpp)");
+      return belief_.within.data() + offset_[at(laser)];
+    }
 
    private:
     friend class Hallucinator;
@@ -99,6 +117,12 @@ class Hallucinator {
     std::array<scalar, MaxBeams> scaled_{}, hallucinated_{}, grid_in_{}, grid_out_{};
     std::array<BeamState, MaxBeams> states_{};
     std::array<int, MaxLasers + 1> offset_{};
+    struct BeliefBuffers {
+      typename Net::Belief belief{};
+      typename Net::Scan window_spread{}, window_within{};
+      std::array<scalar, MaxBeams> grid_spread{}, grid_within{}, spread{}, within{};
+    };
+    std::conditional_t<distribution, BeliefBuffers, Unused> belief_{};
   };
 
   // The network must outlive this object; it may be loaded before or after configure().
@@ -207,7 +231,13 @@ class Hallucinator {
     sanitise_all(ranges, s, ws, report);
     fill_grid(ws);
     if constexpr (ring_network) {
-      infer(cores, ws.grid_in_.data(), ws.grid_out_.data(), ws);
+      if constexpr (distribution) {
+        infer_belief(cores, ws.grid_in_.data(), ws.grid_out_.data(), ws.belief_.grid_spread.data(),
+                     ws.belief_.grid_within.data(), ws);
+        for (int j = 0; j < Net::beams; ++j) ws.belief_.grid_spread[at(j)] *= s;
+      } else {
+        infer(cores, ws.grid_in_.data(), ws.grid_out_.data(), ws);
+      }
       for (int j = 0; j < Net::beams; ++j) ws.grid_out_[at(j)] *= s;
     } else {
       run_windows(s, ws, cores);
@@ -258,6 +288,20 @@ class Hallucinator {
     if (!(o.horizon >= 0.0f) || !std::isfinite(o.horizon))
       return Status::error(StatusCode::bad_argument, "horizon %g m: must be finite and >= 0 (0: automatic)",
                            double(o.horizon));
+    if constexpr (distribution) {
+      if (!(o.risk >= 0.001f && o.risk <= 0.999f))
+        return Status::error(StatusCode::bad_argument, "risk %g: must be in [0.001, 0.999] (0.5: the median)",
+                             double(o.risk));
+      if (!(o.within_distance >= 0.0f) || !std::isfinite(o.within_distance))
+        return Status::error(StatusCode::bad_argument, "within_distance %g m: must be finite and >= 0 (0: off)",
+                             double(o.within_distance));
+    } else {
+      if (o.risk != 0.5f || o.within_distance != 0.0f)
+        return Status::error(StatusCode::bad_argument,
+                             "risk %g, within_distance %g: a point head gives one range per beam; a risk level "
+                             "needs a distributional head (LaplaceHead, LaplaceMixtureHead)",
+                             double(o.risk), double(o.within_distance));
+    }
     int total = 0;
     for (int l = 0; l < count; ++l) {
       if (!(s = check_laser(lasers[l], l, o))) return s;
@@ -336,16 +380,48 @@ class Hallucinator {
     }
   }
 
+  // A distributional head's r_a, spread and P(within) on one scaled input of Net::beams beams (scaled out).
+  template <class Cores>
+  void infer_belief(Cores&, const scalar* in, scalar* range, scalar* spread_out, scalar* within, Workspace& ws) const noexcept {
+    static_assert(Cores::parts == 1,
+                  "hallucinate: a distributional head runs on one core for now (SecondCore splits point heads)");
+    auto& b = ws.belief_;
+    net_->infer_belief(in, b.belief, ws.net_);
+    quantile(b.belief, scalar(options_.risk), range);
+    spread(b.belief, spread_out);
+    probability_within(b.belief, scalar(options_.within_distance) / net_->max_range(), within);
+  }
+
   template <class Cores>
   void run_windows(scalar s, Workspace& ws, Cores& cores) const noexcept {
     constexpr int n = Net::beams;
     for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] = scalar(0);
+    if constexpr (distribution) {
+      for (int j = 0; j < grid_.beams; ++j) ws.belief_.grid_spread[at(j)] = ws.belief_.grid_within[at(j)] = scalar(0);
+    }
     for (int w = 0; w < windows_.count; ++w) {
       for (int t = 0; t < n; ++t) ws.window_in_[at(t)] = ws.grid_in_[at(windows_.beam(w, t))];
-      infer(cores, ws.window_in_.data(), ws.window_out_.data(), ws);
+      if constexpr (distribution) {
+        auto& b = ws.belief_;
+        infer_belief(cores, ws.window_in_.data(), ws.window_out_.data(), b.window_spread.data(),
+                     b.window_within.data(), ws);
+        for (int t = 0; t < n; ++t) {
+          const int j = windows_.beam(w, t);
+          b.grid_spread[at(j)] += windows_.weight[at(t)] * b.window_spread[at(t)];
+          b.grid_within[at(j)] += windows_.weight[at(t)] * b.window_within[at(t)];
+        }
+      } else {
+        infer(cores, ws.window_in_.data(), ws.window_out_.data(), ws);
+      }
       for (int t = 0; t < n; ++t) ws.grid_out_[at(windows_.beam(w, t))] += windows_.weight[at(t)] * ws.window_out_[at(t)];
     }
     for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] *= windows_.inverse_weight_sum[at(j)] * s;
+    if constexpr (distribution) {
+      for (int j = 0; j < grid_.beams; ++j) {
+        ws.belief_.grid_spread[at(j)] *= windows_.inverse_weight_sum[at(j)] * s;
+        ws.belief_.grid_within[at(j)] *= windows_.inverse_weight_sum[at(j)];
+      }
+    }
   }
 
   template <class R>
@@ -366,6 +442,16 @@ class Hallucinator {
           nearest = v < nearest ? v : nearest;
         });
         ws.hallucinated_[at(o + k)] = nearest;
+        if constexpr (distribution) {
+          scalar wide = 0, likely = 0;
+          for_each_grid_beam(spans_[at(o + k)], [&](int j) {
+            const scalar sp = ws.belief_.grid_spread[at(j)], p = ws.belief_.grid_within[at(j)];
+            wide = sp > wide ? sp : wide;
+            likely = p > likely ? p : likely;
+          });
+          ws.belief_.spread[at(o + k)] = wide;
+          ws.belief_.within[at(o + k)] = likely;
+        }
       }
       // Fusion, beam by beam, with no branch on the data (the loop vectorises).
       const R* laser = ranges[l];

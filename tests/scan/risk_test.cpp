@@ -1,0 +1,194 @@
+// The scan front end with a distributional head (head.hpp): the risk level a chooses which range is
+// fused, spread and P(within) come out per input beam, and bad settings are one-line set-up errors.
+// The weights are random (fixed seed), written through NetworkWriter: these tests check the
+// pipeline's arithmetic against the network's own belief, not what a trained model says.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <hallucinate/network.hpp>
+#include <hallucinate/scan/scan.hpp>
+
+#include "../support/counting_new.hpp"
+
+using namespace hallucinate;
+using namespace hallucinate::scan;
+
+namespace {
+
+// Random folded weights, scaled by the fan-in, so that every layer stays in a useful range and the
+// beliefs differ from beam to beam (a mixture's weights are not all one half).
+template <class S>
+std::unique_ptr<Network<S>> random_network(unsigned seed) {
+  auto net = std::make_unique<Network<S>>();
+  std::mt19937 rng(seed);
+  for_each_layer<S>([&](auto li) {
+    constexpr int l = decltype(li)::value;
+    auto& layer = NetworkWriter::layer<l>(*net);
+    using L = std::decay_t<decltype(layer)>;
+    std::normal_distribution<float> w(0.0f, 1.0f / std::sqrt(float(L::in_channels * L::kernel)));
+    std::uniform_real_distribution<float> b(-0.1f, 0.3f);
+    for (float& v : layer.weight) v = w(rng);
+    for (float& v : layer.bias) v = b(rng);
+  });
+  NetworkWriter::set_max_range(*net, 30.0f);
+  NetworkWriter::set_loaded(*net, true);
+  return net;
+}
+
+ScanGeometry window_laser() {  // exactly one window at the training resolution
+  ScanGeometry g;
+  g.count = 126;
+  g.angle_increment = static_cast<float>(0.5 * degrees);
+  g.angle_min = static_cast<float>(-31.25 * degrees);
+  g.angle_max = g.angle_min + 125 * g.angle_increment;
+  g.range_min = 0.05f;
+  g.range_max = 29.5f;
+  return g;
+}
+ScanGeometry s300() {
+  ScanGeometry g = window_laser();
+  g.count = 541;
+  g.angle_min = static_cast<float>(-135.0 * degrees);
+  g.angle_max = g.angle_min + 540 * g.angle_increment;
+  return g;
+}
+
+std::vector<float> scan_of(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> r(0.3f, 12.0f);
+  std::vector<float> v(static_cast<std::size_t>(n));
+  for (float& x : v) x = r(rng);
+  return v;
+}
+
+template <class S>
+struct Rig {
+  using H = Hallucinator<S, 2048, 1>;
+  std::unique_ptr<Network<S>> net = random_network<S>(11);
+  std::unique_ptr<H> h = std::make_unique<H>(*net);
+  std::unique_ptr<typename H::Workspace> ws = std::make_unique<typename H::Workspace>();
+};
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("one window: the fused range is the network's r_a, the spread its belief's", S, LaplaceSpec,
+                   MixtureSpec) {
+  Rig<S> rig;
+  const std::vector<float> in = scan_of(126, 3);
+  using Net = Network<S>;
+  auto ws = std::make_unique<typename Net::Workspace>();
+  auto belief = std::make_unique<typename Net::Belief>();
+  rig.net->hallucinate_belief(in.data(), *belief, *ws);
+  std::array<float, 126> sd{};
+  spread(*belief, sd.data());
+  for (const float a : {0.05f, 0.5f, 0.9f}) {
+    CAPTURE(a);
+    Options o;
+    o.fusion = Fusion::raw;
+    o.risk = a;
+    REQUIRE(rig.h->configure(window_laser(), o).ok());
+    REQUIRE(rig.h->windows().count == 1);
+    std::vector<float> out(126);
+    rig.h->process(in.data(), out.data(), *rig.ws);
+    std::array<float, 126> direct{};
+    rig.net->hallucinate_at_risk(in.data(), a, direct.data(), *ws);
+    int differ = 0;
+    for (int k = 0; k < 126; ++k) {
+      CHECK(out[std::size_t(k)] == doctest::Approx(direct[std::size_t(k)]).epsilon(1e-5));
+      CHECK(rig.ws->spread()[k] == doctest::Approx(sd[std::size_t(k)]).epsilon(1e-5));
+      differ += std::fabs(direct[std::size_t(k)] - belief->location[0][std::size_t(k)]) > 1e-3f;
+    }
+    if (a != 0.5f || S::head::components > 1) CHECK(differ > 0);  // r_a is not just a location
+  }
+}
+
+TEST_CASE_TEMPLATE("a lower risk level never gives a farther range; fused never exceeds the laser", S, LaplaceSpec,
+                   MixtureSpec) {
+  Rig<S> rig;
+  const std::vector<float> in = scan_of(541, 5);
+  std::vector<std::vector<float>> raw, fused;
+  for (const float a : {0.01f, 0.05f, 0.1f, 0.5f, 0.9f}) {
+    for (const Fusion f : {Fusion::raw, Fusion::conservative}) {
+      Options o;
+      o.fusion = f;
+      o.risk = a;
+      REQUIRE(rig.h->configure(s300(), o).ok());
+      std::vector<float> out(541);
+      rig.h->process(in.data(), out.data(), *rig.ws);
+      (f == Fusion::raw ? raw : fused).push_back(out);
+    }
+  }
+  int strictly = 0;
+  for (std::size_t i = 1; i < raw.size(); ++i)
+    for (std::size_t k = 0; k < 541; ++k) {
+      CHECK(raw[i - 1][k] <= raw[i][k]);
+      strictly += raw[i - 1][k] < raw[i][k];
+    }
+  CHECK(strictly > 541);  // the levels really differ
+  for (const auto& out : fused)
+    for (std::size_t k = 0; k < 541; ++k) CHECK(out[k] <= in[k]);
+}
+
+TEST_CASE_TEMPLATE("P(obstacle within d) is a probability that grows with d; spread is >= 0", S, LaplaceSpec,
+                   MixtureSpec) {
+  Rig<S> rig;
+  const std::vector<float> in = scan_of(541, 9);
+  std::vector<float> before(541, 0.0f), out(541);
+  for (const float d : {0.5f, 1.0f, 2.0f, 5.0f, 25.0f}) {
+    Options o;
+    o.within_distance = d;
+    REQUIRE(rig.h->configure(s300(), o).ok());
+    rig.h->process(in.data(), out.data(), *rig.ws);
+    for (int k = 0; k < 541; ++k) {
+      const float p = rig.ws->probability_within()[k];
+      CHECK(p >= 0.0f);
+      CHECK(p <= 1.0f);
+      CHECK(p >= before[std::size_t(k)]);
+      before[std::size_t(k)] = p;
+      CHECK(rig.ws->spread()[k] >= 0.0f);
+    }
+  }
+  CHECK(*std::max_element(before.begin(), before.end()) > 0.5f);
+}
+
+TEST_CASE("risk settings are checked at set-up: out of range, NaN, or on a point head") {
+  Rig<MixtureSpec> rig;
+  for (const float a : {0.0f, 1.0f, -0.5f, std::numeric_limits<float>::quiet_NaN(), 0.0005f}) {
+    Options o;
+    o.risk = a;
+    const Status s = rig.h->configure(s300(), o);
+    CHECK_FALSE(s.ok());
+    CHECK(std::string(s.message()).find("risk") != std::string::npos);
+  }
+  Options o;
+  o.within_distance = -1.0f;
+  CHECK_FALSE(rig.h->configure(s300(), o).ok());
+
+  Rig<DefaultSpec> point;
+  Options p;
+  p.risk = 0.1f;
+  const Status s = point.h->configure(s300(), p);
+  CHECK_FALSE(s.ok());
+  CHECK(std::string(s.message()).find("distributional head") != std::string::npos);
+  CHECK(point.h->configure(s300(), Options{}).ok());  // the defaults stay valid for a point head
+}
+
+TEST_CASE("process() with a mixture head allocates nothing") {
+  Rig<MixtureSpec> rig;
+  Options o;
+  o.risk = 0.05f;
+  o.within_distance = 1.0f;
+  REQUIRE(rig.h->configure(s300(), o).ok());
+  const std::vector<float> in = scan_of(541, 13);
+  std::vector<float> out(541);
+  const long before = test::allocations.load();
+  for (int i = 0; i < 3; ++i) rig.h->process(in.data(), out.data(), *rig.ws);
+  CHECK(test::allocations.load() == before);
+}
