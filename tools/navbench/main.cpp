@@ -26,7 +26,7 @@ namespace {
 const char* usage =
     "usage: hallucinate-navbench [--weights FILE [--name NAME] [--risk A,B,...]]... [--no-default-models] [--seed N]\n"
     "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
-    "                            [--real-logs DIR]\n"
+    "                            [--real-logs DIR] [--csv FILE]\n"
     "Rows: the raw laser, the ground truth, the shipped model and the paper's configuration\n"
     "(weights/paper_config0.safetensors), then every --weights FILE (named NAME or by the file); a\n"
     "distributional model gives one row per --risk level a (it fuses r_a; default the median).\n"
@@ -35,7 +35,8 @@ const char* usage =
     "(scans, robot poses, goals, true footprints) into DIR; --draw DIR draws the first scenario of every\n"
     "family and style, planned on the raw laser and on the first model's output, as DIR/FAMILY_BEAMS.svg.\n"
     "--real-logs DIR: every model on the CARMEN logs in DIR (aces, csail, freiburg-101, orebro .log.gz):\n"
-    "how many of the laser's beams the output pulls in, by range (no ground truth there).\n";
+    "how many of the laser's beams the output pulls in, by range (no ground truth there).\n"
+    "--csv FILE: the summary figures, one line per row, scan geometry and style (for tradeoff.py).\n";
 
 std::string pct(int num, int den) {
   if (den == 0) return "-";
@@ -125,6 +126,25 @@ std::string tables(const std::vector<Row>& rows, const std::vector<Case>& cases,
     }
     o << "\n";
   }
+  return o.str();
+}
+
+// One line per row, geometry and style, for plots (tools/navbench/tradeoff.py): rates as fractions.
+std::string csv(const std::vector<Row>& rows, const std::vector<Case>& cases, const Results& results) {
+  std::ostringstream o;
+  o << "row,risk,beams,styles,blocked,collision_rate,reachable,false_block_rate,near_miss,near_phantom,rmsle\n";
+  auto ratio = [](long long a, long long b) { return b == 0 ? std::string("") : std::to_string(double(a) / double(b)); };
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    for (std::size_t g = 0; g < geometries; ++g)
+      for (bool held_out : {false, true}) {
+        const Tally t = sum(results[r][g], cases, held_out, nullptr);
+        if (t.scenarios == 0) continue;
+        o << '"' << rows[r].name << "\"," << (rows[r].kind == Row::Kind::model ? std::to_string(rows[r].risk) : "") << ","
+          << geometry_beams[g] << "," << (held_out ? "held_out" : "seen") << "," << t.blocked << ","
+          << ratio(t.blocked_collisions, t.blocked) << "," << t.reachable << "," << ratio(t.false_blocks, t.reachable) << ","
+          << ratio(t.beams.missed, t.beams.hidden) << "," << ratio(t.beams.phantoms, t.beams.right) << ","
+          << (t.beams.beams ? std::to_string(std::sqrt(t.beams.squared_log_error / double(t.beams.beams))) : "") << "\n";
+      }
   return o.str();
 }
 
@@ -262,7 +282,7 @@ int run(int argc, char** argv) {
   bool defaults = true;
   std::uint64_t seed = 2026;
   int per_family = 0;
-  std::string markdown, scenarios, drawings, logs;
+  std::string markdown, scenarios, drawings, logs, csv_file;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -312,6 +332,8 @@ int run(int argc, char** argv) {
       scenarios = value("a folder");
     } else if (a == "--draw") {
       drawings = value("a folder");
+    } else if (a == "--csv") {
+      csv_file = value("a file");
     } else if (a == "--real-logs") {
       logs = value("a folder");
     } else {
@@ -363,6 +385,10 @@ int run(int argc, char** argv) {
   if (!logs.empty()) text += real_log_table(rows, logs);
   std::fputs(head.str().c_str(), stdout);
   std::fputs(text.c_str(), stdout);
+  if (!csv_file.empty()) {
+    std::ofstream f(csv_file);
+    if (!(f << csv(rows, cases, results))) throw std::runtime_error("cannot write '" + csv_file + "'");
+  }
   if (!markdown.empty()) {
     std::ofstream f(markdown);
     if (!(f << text)) throw std::runtime_error("cannot write '" + markdown + "'");

@@ -1,0 +1,63 @@
+"""The navigation benchmark's trade-off: collision rate on blocked scenarios against false-block rate
+on reachable goals, one point per row, a distributional model's risk levels joined into a curve.
+
+    /usr/bin/python3 tools/navbench/tradeoff.py RESULTS.csv OUT.svg [--styles seen|held_out]
+
+RESULTS.csv is what `hallucinate-navbench --csv` writes; nothing here computes a figure of its own.
+"""
+import argparse
+import csv
+import re
+from collections import defaultdict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def family_of(name):
+    """'mixture a=0.05' -> 'mixture': the rows one model gives at its risk levels."""
+    return re.sub(r" a=[0-9.e-]+$", "", name)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("csv")
+    p.add_argument("svg")
+    p.add_argument("--styles", default="held_out", choices=["seen", "held_out"])
+    a = p.parse_args()
+    rows = [r for r in csv.DictReader(open(a.csv)) if r["styles"] == a.styles and r["collision_rate"]]
+    if not rows:
+        raise SystemExit(f"tradeoff.py: no '{a.styles}' rows in {a.csv}")
+    geometries = sorted({int(r["beams"]) for r in rows})
+    fig, axes = plt.subplots(1, len(geometries), figsize=(5.2 * len(geometries), 4.6), squeeze=False)
+    for ax, beams in zip(axes[0], geometries):
+        curves = defaultdict(list)
+        for r in rows:
+            if int(r["beams"]) == beams:
+                curves[family_of(r["row"])].append(r)
+        for name, pts in curves.items():
+            pts.sort(key=lambda r: float(r["risk"] or 0.5))
+            x = [100 * float(r["false_block_rate"] or 0) for r in pts]
+            y = [100 * float(r["collision_rate"]) for r in pts]
+            style = "-o" if len(pts) > 1 else "s"
+            ax.plot(x, y, style, label=name, markersize=5)
+            if len(pts) > 1:
+                for xi, yi, r in zip(x, y, pts):
+                    ax.annotate(f"{float(r['risk']):g}", (xi, yi), textcoords="offset points", xytext=(4, 3), fontsize=7)
+        ax.axhline(2, color="grey", lw=0.6, ls=":")
+        ax.axvline(10, color="grey", lw=0.6, ls=":")
+        ax.set_xlim(-2, 102)
+        ax.set_ylim(-2, 102)
+        ax.set_xlabel("false blocks: reachable goals refused (%)")
+        ax.set_ylabel("collisions: blocked scenarios hit (%)")
+        ax.set_title(f"{beams} beams, {a.styles.replace('_', '-')} styles")
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(a.svg)
+
+
+if __name__ == "__main__":
+    main()
