@@ -9,8 +9,10 @@ file(GLOB _hl_ref_sources ${PROJECT_SOURCE_DIR}/python/hallucinate_ref/*.py)
 add_custom_command(
   OUTPUT ${HALLUCINATE_GOLDEN_DIR}/stamp
   COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/make_goldens.py --out ${HALLUCINATE_GOLDEN_DIR}
+  COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/make_head_goldens.py --out ${HALLUCINATE_GOLDEN_DIR}
   COMMAND ${CMAKE_COMMAND} -E touch ${HALLUCINATE_GOLDEN_DIR}/stamp
-  DEPENDS ${PROJECT_SOURCE_DIR}/python/make_goldens.py ${_hl_ref_sources}
+  DEPENDS ${PROJECT_SOURCE_DIR}/python/make_goldens.py ${PROJECT_SOURCE_DIR}/python/make_head_goldens.py
+          ${_hl_ref_sources}
   COMMENT "PyTorch: writing parity goldens")
 add_custom_target(hallucinate_goldens ALL DEPENDS ${HALLUCINATE_GOLDEN_DIR}/stamp)
 
@@ -50,6 +52,12 @@ if(HALLUCINATE_HAS_MARCH_NATIVE)
 endif()
 hallucinate_test(parity_test_reuse_kernel core/parity_test.cpp)
 target_compile_definitions(parity_test_reuse_kernel PRIVATE HALLUCINATE_REUSE_MAX_VECTORS=64)
+# The distributional heads (head.hpp) against PyTorch's (hallucinate_ref/heads.py), per beam.
+hallucinate_test(head_parity_test core/head_parity_test.cpp)
+if(HALLUCINATE_HAS_MARCH_NATIVE)
+  hallucinate_test(head_parity_test_native core/head_parity_test.cpp)
+  target_compile_options(head_parity_test_native PRIVATE -march=native)
+endif()
 hallucinate_test(loader_test core/loader_test.cpp)
 # The crc32 integrity checksum: zlib's CRC, the writers' files verify, flips are caught.
 hallucinate_test(checksum_test core/checksum_test.cpp)

@@ -194,18 +194,20 @@ inline void probability_within(const Belief<T, K, N>& b, T d, T* out) noexcept {
 }
 
 // The belief's standard deviation per beam (a Laplace's is sqrt(2) scale; a mixture's includes how
-// far apart its hypotheses are): the "spread" a planner can keep away from.
+// far apart its hypotheses are): the "spread" a planner can keep away from. The variance is a sum of
+// non-negative terms around the mean: E[r^2] - mean^2 would cancel to rounding noise when the scale
+// is small beside the location (a float's 1e-8 in 0.25 is 4e-5 of spread at the smallest scale).
 template <class T, int K, int N>
 inline void spread(const Belief<T, K, N>& b, T* out) noexcept {
   for (int i = 0; i < N; ++i) {
-    T mean = T(0), second = T(0);
+    T mean = T(0);
+    for (int k = 0; k < K; ++k) mean += b.weight[k][i] * b.location[k][i];
+    T var = T(0);
     for (int k = 0; k < K; ++k) {
-      const T w = b.weight[k][i], mu = b.location[k][i], s = b.scale[k][i];
-      mean += w * mu;
-      second += w * (T(2) * s * s + mu * mu);
+      const T s = b.scale[k][i], d = b.location[k][i] - mean;
+      var += b.weight[k][i] * (T(2) * s * s + d * d);
     }
-    const T var = second - mean * mean;
-    out[i] = std::sqrt(var > T(0) ? var : T(0));
+    out[i] = std::sqrt(var);
   }
 }
 

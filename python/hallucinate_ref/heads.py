@@ -133,13 +133,15 @@ def probability_within(belief, d):
 
 
 def spread(belief):
-    """The belief's standard deviation per beam (a Laplace's is sqrt(2) scale)."""
+    """The belief's standard deviation per beam (a Laplace's is sqrt(2) scale): the variance summed
+    around the mean, as head.hpp does (no E[r^2] - mean^2 cancellation)."""
     mean = None
-    second = None
     for k in range(belief.components):
-        w, mu, s = belief.weight[:, k], belief.location[:, k], belief.scale[:, k]
-        m, q = w * mu, w * (2.0 * s * s + mu * mu)
+        m = belief.weight[:, k] * belief.location[:, k]
         mean = m if mean is None else mean + m
-        second = q if second is None else second + q
-    var = second - mean * mean
-    return torch.sqrt(torch.clamp(var, min=0.0))
+    var = None
+    for k in range(belief.components):
+        s, d = belief.scale[:, k], belief.location[:, k] - mean
+        v = belief.weight[:, k] * (2.0 * s * s + d * d)
+        var = v if var is None else var + v
+    return torch.sqrt(var)
