@@ -24,6 +24,7 @@ enum class StatusCode {
   bad_argument,      // a caller-side mistake (null buffer, size too small, ...)
   checksum_mismatch, // the file's crc32 metadata does not match its bytes: the file is damaged
   checksum_missing,  // the caller requires a crc32 checksum and the file has none
+  head_mismatch,     // the file's output head (point, laplace, a mixture of K) is not the spec's
 };
 
 // A status with a one-line message a user can act on. Fixed size: no allocation.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <hallucinate/hallucinate.hpp>
+#include <hallucinate/train/state_dict.hpp>
 
 #include "../support/checksum.hpp"
 #include "../support/files.hpp"
@@ -262,4 +263,101 @@ TEST_CASE("things that are not safetensors files") {
   CHECK_FALSE(s.ok());
   CHECK((s.code() == StatusCode::truncated || s.code() == StatusCode::bad_header));
   expect(load(Bytes{}), StatusCode::truncated, {"0 bytes"});
+}
+
+namespace {
+Bytes golden_file(const char* name) { return test::read_file(test::golden(std::string(name) + ".safetensors")); }
+using Mixture3Spec = AuthorsSpec<Skip::add, LaplaceMixtureHead<3>>;
+}  // namespace
+
+TEST_CASE("a head's file loads into its spec; another head is refused with one line naming both") {
+  const Bytes laplace = golden_file("head_laplace_authors_add_g2"), mixture = golden_file("head_mixture2_authors_add_g2");
+  CHECK(header_of(laplace).find("\"head\":\"laplace\"") != std::string::npos);
+  CHECK(header_of(mixture).find("\"components\":\"2\"") != std::string::npos);
+  Status s = load<LaplaceSpec>(laplace);
+  CHECK_MESSAGE(s.ok(), s.message());
+  s = load<MixtureSpec>(mixture);
+  CHECK_MESSAGE(s.ok(), s.message());
+  expect(load<DefaultSpec>(laplace), StatusCode::head_mismatch, {"weights file has a laplace head", "the spec a point head"});
+  expect(load<MixtureSpec>(laplace), StatusCode::head_mismatch, {"laplace head", "laplace_mixture head"});
+  expect(load<LaplaceSpec>(mixture), StatusCode::head_mismatch, {"laplace_mixture head", "the spec a laplace head"});
+  expect(load<DefaultSpec>(mixture), StatusCode::head_mismatch, {"laplace_mixture head", "point head"});
+  expect(load<Mixture3Spec>(mixture), StatusCode::head_mismatch, {"2 components", "laplace_mixture head of 3"});
+}
+
+TEST_CASE("the authors' point files (no 'head' key) load as before and are point heads to a distributional spec") {
+  const Bytes b = good_file();
+  const std::string h = header_of(b);
+  CHECK(h.find("\"head\"") == std::string::npos);
+  Status s = load(b);
+  CHECK_MESSAGE(s.ok(), s.message());
+  s = load(golden_file("authors_add_g2_nometa"));
+  CHECK_MESSAGE(s.ok(), s.message());
+  expect(load<LaplaceSpec>(b), StatusCode::head_mismatch, {"point head (no 'head' metadata)", "the spec a laplace head"});
+  expect(load<MixtureSpec>(b), StatusCode::head_mismatch, {"point head", "laplace_mixture head"});
+  // Stating the point head, or one component, is the same file.
+  s = load(with_header(b, replace_once(h, "\"gamma\":\"2\"", "\"gamma\":\"2\",\"head\":\"point\",\"components\":\"1\"")));
+  CHECK_MESSAGE(s.ok(), s.message());
+}
+
+TEST_CASE("unparsable head metadata") {
+  const Bytes b = golden_file("head_mixture2_authors_add_g2");
+  const std::string h = header_of(b);
+  expect(load<MixtureSpec>(with_header(b, replace_once(h, "\"head\":\"laplace_mixture\"", "\"head\":\"gauss\""))),
+         StatusCode::bad_metadata, {"head", "gauss", "'point', 'laplace' or 'laplace_mixture'"});
+  expect(load<MixtureSpec>(with_header(b, replace_once(h, "\"components\":\"2\"", "\"components\":\"two\""))),
+         StatusCode::bad_metadata, {"components", "two"});
+  expect(load<MixtureSpec>(with_header(b, replace_once(h, "\"components\":\"2\"", "\"components\":\"0\""))),
+         StatusCode::bad_metadata, {"components", "not a positive integer"});
+  const std::string twice = replace_once(h, "\"components\":\"2\"", "\"components\":\"2\",\"head\":\"laplace\"");
+  expect(load<MixtureSpec>(with_header(b, twice)), StatusCode::bad_header, {"head", "2 times"});
+}
+
+TEST_CASE("a bare state_dict whose last layer has another head's channels fails with the shapes and the heads") {
+  // No metadata: only the tensor shapes can tell, and the last layer's channels are the head's.
+  const Bytes point = golden_file("authors_add_g2_nometa"), laplace = golden_file("head_laplace_nometa");
+  CHECK(header_of(laplace).find("__metadata__") == std::string::npos);
+  Status s = load<LaplaceSpec>(laplace);
+  CHECK_MESSAGE(s.ok(), s.message());
+  expect(load<LaplaceSpec>(point), StatusCode::shape_mismatch,
+         {"convs.7.weight", "[16, 1, 5]", "[16, 2, 5]", "head's channels", "the spec's head is laplace"});
+  expect(load<DefaultSpec>(laplace), StatusCode::shape_mismatch,
+         {"convs.7.weight", "[16, 2, 5]", "[16, 1, 5]", "the spec's head is point"});
+  expect(load<MixtureSpec>(laplace), StatusCode::shape_mismatch,
+         {"convs.7.weight", "[16, 2, 5]", "[16, 6, 5]", "the spec's head is laplace_mixture"});
+  // A failed load of another head leaves a loaded network as it was.
+  auto net = std::make_unique<Net>();
+  REQUIRE(io::load_safetensors(point.data(), point.size(), *net).ok());
+  auto ws = std::make_unique<Net::Workspace>();
+  Net::Scan in{}, before{}, after{};
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = 0.5f + 0.4f * std::sin(0.1f * static_cast<float>(i));
+  net->infer(in, before, *ws);
+  CHECK_FALSE(io::load_safetensors(laplace.data(), laplace.size(), *net).ok());
+  const Bytes with_meta = golden_file("head_laplace_authors_add_g2");
+  CHECK(io::load_safetensors(with_meta.data(), with_meta.size(), *net).code() == StatusCode::head_mismatch);
+  net->infer(in, after, *ws);
+  CHECK(before == after);
+}
+
+TEST_CASE("the C++ trainer's writer states the head, and the loader reads it back") {
+  auto written = [](auto spec) {
+    using S = decltype(spec);
+    auto p = std::make_unique<train::Parameters<S>>();
+    for (std::size_t i = 0; i < p->values.size(); ++i) p->values[i] = 0.01f * static_cast<float>(i % 97) - 0.4f;
+    return train::state_dict_bytes(*p, train::spec_metadata<S>(30.0));
+  };
+  const Bytes mixture = written(MixtureSpec{}), laplace = written(LaplaceSpec{}), point = written(DefaultSpec{});
+  CHECK(header_of(mixture).find("\"head\":\"laplace_mixture\"") != std::string::npos);
+  CHECK(header_of(mixture).find("\"components\":\"2\"") != std::string::npos);
+  CHECK(header_of(laplace).find("\"head\":\"laplace\"") != std::string::npos);
+  CHECK(header_of(point).find("\"head\"") == std::string::npos);  // as the authors' files
+  Status s = load<MixtureSpec>(mixture);
+  CHECK_MESSAGE(s.ok(), s.message());
+  s = load<LaplaceSpec>(laplace);
+  CHECK_MESSAGE(s.ok(), s.message());
+  s = load<DefaultSpec>(point);
+  CHECK_MESSAGE(s.ok(), s.message());
+  expect(load<LaplaceSpec>(mixture), StatusCode::head_mismatch, {"laplace_mixture head", "laplace head"});
+  expect(load<Mixture3Spec>(mixture), StatusCode::head_mismatch, {"2 components"});
+  expect(load<MixtureSpec>(point), StatusCode::head_mismatch, {"point head"});
 }

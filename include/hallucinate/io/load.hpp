@@ -137,6 +137,11 @@ Status check_shapes_and_values(const FoundTensors<S>& found) noexcept {
         char got[96], expected[96];
         format_shape(t, got, sizeof got);
         format_shape(want, expected, sizeof expected);
+        if (d.last)  // the output layer's channels are the head's: name them, a head mismatch is likely
+          return Status::error(StatusCode::shape_mismatch,
+                               "tensor '%s' has shape %s; this network expects %s (the last layer has the head's "
+                               "channels: 1 point, 2 laplace, 3K a mixture of K; the spec's head is %s)",
+                               ShortName(t.name).text, got, expected, head_name(S::head::kind));
         return Status::error(StatusCode::shape_mismatch, "tensor '%s' has shape %s; this network expects %s",
                              ShortName(t.name).text, got, expected);
       }

@@ -1,7 +1,8 @@
 // The model settings a weights file's __metadata__ may carry, parsed and checked against a Spec.
 // Keys (all optional, values are strings): beams, channels ("16,32,64,128"), kernel, stride,
 // encoder_padding, decoder_padding, output_padding (lists, one per layer), skip ("add" | "none"),
-// gamma ("2", "1/2", "0.5"), max_range (metres), bn_eps, crc32 (the integrity checksum, below).
+// gamma ("2", "1/2", "0.5"), head ("point" | "laplace" | "laplace_mixture", head.hpp), components
+// (a mixture's K), max_range (metres), bn_eps, crc32 (the integrity checksum, below).
 // Other keys (provenance, ...) are free-form.
 #pragma once
 
@@ -220,6 +221,42 @@ Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) no
     if (add != (S::skip == Skip::add))
       return Status::error(StatusCode::metadata_mismatch, "metadata 'skip' is '%s' but this network's spec has '%s'",
                            value, S::skip == Skip::add ? "add" : "none");
+  }
+  // The head. A file that states its model (any key above) but no head was written for the paper's
+  // point head, as every file before heads existed; a file that states nothing (a bare state_dict)
+  // is left to the tensor shapes, whose last layer has the head's channels.
+  {
+    using H = typename S::head;
+    constexpr const char* model_keys[] = {"beams", "channels", "kernel", "stride", "encoder_padding",
+                                          "decoder_padding", "output_padding", "skip", "gamma"};
+    bool states_model = false;
+    for (const char* key : model_keys) states_model = states_model || file.metadata_count(key) > 0;
+    HeadKind kind = HeadKind::point;
+    bool known = states_model;
+    if (get("head")) {
+      const std::string_view h = text();
+      if (h == "point") kind = HeadKind::point;
+      else if (h == "laplace") kind = HeadKind::laplace;
+      else if (h == "laplace_mixture") kind = HeadKind::laplace_mixture;
+      else
+        return Status::error(StatusCode::bad_metadata,
+                             "metadata 'head' = '%s'; expected 'point', 'laplace' or 'laplace_mixture'", value);
+      known = true;
+    }
+    if (!bad) return bad;
+    if (known && kind != H::kind)
+      return Status::error(StatusCode::head_mismatch, "weights file has a %s head%s, the spec a %s head", head_name(kind),
+                           file.metadata_count("head") ? "" : " (no 'head' metadata)", head_name(H::kind));
+    if (get("components")) {
+      int v[1], n = 0;
+      if (!detail::parse_int_list(text(), v, 1, n) || n != 1 || v[0] < 1)
+        return Status::error(StatusCode::bad_metadata, "metadata 'components' = '%s' is not a positive integer", value);
+      if (v[0] != H::components)
+        return Status::error(StatusCode::head_mismatch,
+                             "weights file has a head of %d components, the spec a %s head of %d", v[0],
+                             head_name(H::kind), H::components);
+    }
+    if (!bad) return bad;
   }
   if (get("gamma")) {
     double g = 0;

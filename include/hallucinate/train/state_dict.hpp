@@ -82,6 +82,9 @@ Metadata spec_metadata(double max_range = 30.0, double bn_eps = 1e-5) {
   m["output_padding"] = detail::join_layers<S>(S::depth, [](int l) { return S::output_padding(l); });
   m["skip"] = S::skip == Skip::add ? "add" : "none";
   m["gamma"] = detail::ratio_text<typename S::gamma>();
+  using H = typename S::head;
+  if (H::kind != HeadKind::point) m["head"] = head_name(H::kind);  // absent: the paper's point head
+  if (H::kind == HeadKind::laplace_mixture) m["components"] = std::to_string(H::components);
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", max_range);
   m["max_range"] = buf;
