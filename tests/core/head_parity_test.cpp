@@ -71,30 +71,40 @@ std::unique_ptr<Network<S>> load_net(const std::string& config) {
 struct GoldenBelief {
   std::vector<test::Matrix> location, scale, weight;
   int row = 0;
-  double cdf(int t, double r) const {  // P(true range < r) on beam t, in double
-    double p = 0;
+  // The least and the most P(true range < r) on beam t of any belief whose every location, scale and
+  // weight is within tau of this one's (each component's cdf is monotone in its location and, for a
+  // fixed location, in its scale, so the extremes are at the corners).
+  std::pair<double, double> cdf_bounds(int t, double r, double tau) const {
+    double lo = 0, hi = 0;
     for (std::size_t k = 0; k < location.size(); ++k) {
-      const double z = (r - location[k].row(row)[t]) / scale[k].row(row)[t];
-      p += weight[k].row(row)[t] * (z < 0 ? 0.5 * std::exp(z) : 1 - 0.5 * std::exp(-z));
+      const double mu = location[k].row(row)[t], b = scale[k].row(row)[t], w = weight[k].row(row)[t];
+      double f_lo = 1, f_hi = 0;
+      for (const double m : {mu - tau, mu + tau})
+        for (const double c : {std::max(b - tau, 1e-300), b + tau}) {
+          const double z = (r - m) / c, f = z < 0 ? 0.5 * std::exp(z) : 1 - 0.5 * std::exp(-z);
+          f_lo = std::min(f_lo, f);
+          f_hi = std::max(f_hi, f);
+        }
+      lo += std::max(w - tau, 0.0) * f_lo;
+      hi += std::min(w + tau, 1.0) * f_hi;
     }
-    return p;
+    return {lo, hi};
   }
 };
 
-// A quantile r_a (range, from a probability) and probability_within p(d) (probability, from a range)
-// are the inverse of each other. Each is checked in whichever coordinate is well conditioned: within
-// 1e-5 of PyTorch's value, or else PyTorch's belief must give it within 1e-5 in the other coordinate
-// (r_a is PyTorch's a'-quantile with |a' - a| <= 1e-5; p is PyTorch's P(range < d') with
-// |d' - d| <= 1e-5). The second is needed where the belief's density is tiny (a mixture's median
-// between two far hypotheses of almost equal weight: r_a moves by dw / density for a weight change dw
-// of float32 rounding), and PyTorch's own float32 run is then as far from its float64 run.
+// The belief is checked within 1e-5 of PyTorch's, and so is every value derived from it (quantile,
+// probability_within) on all but the rare ill-conditioned beam. There the value is checked to be
+// what PyTorch's function gives for SOME belief within 1e-5 of PyTorch's: a mixture's median between
+// two far hypotheses of almost equal weight moves by dw / density for a weight change dw of float32
+// rounding, a steep cdf's probability by density * dmu, and PyTorch's own float32 run is then as far
+// from its float64 run (reported).
 constexpr double tolerance = 1e-5;
 struct Dual {
   double worst = 0;  // max abs difference from PyTorch, every beam
   int count = 0;     // beams compared
-  int other = 0;     // of them, checked in the other coordinate
-  int failed = 0;    // within the tolerance in neither coordinate
-  // On the beams checked in the other coordinate: PyTorch float32 and this float32 against float64.
+  int other = 0;     // of them, checked through the belief
+  int failed = 0;    // within the tolerance neither directly nor through the belief
+  // On the beams checked through the belief: PyTorch float32 and this float32 against float64.
   double pytorch_far = 0, ours_far = 0;
   bool close(double got, double want, double exact) {
     const double d = std::fabs(got - want);
@@ -107,11 +117,14 @@ struct Dual {
     return false;
   }
   void quantile(const GoldenBelief& g, int t, double a, double got, double want, double exact) {
-    if (!close(got, want, exact)) failed += !(std::fabs(g.cdf(t, got) - a) <= tolerance);
+    if (close(got, want, exact)) return;
+    const auto [lo, hi] = g.cdf_bounds(t, got, tolerance);
+    failed += !(lo <= a && a <= hi);
   }
   void within(const GoldenBelief& g, int t, double distance, double got, double want, double exact) {
-    if (!close(got, want, exact))
-      failed += !(got >= g.cdf(t, distance - tolerance) - 1e-12 && got <= g.cdf(t, distance + tolerance) + 1e-12);
+    if (close(got, want, exact)) return;
+    const auto [lo, hi] = g.cdf_bounds(t, distance, tolerance);
+    failed += !(lo <= got && got <= hi);
   }
 };
 
@@ -139,7 +152,7 @@ void all_parts(const Network<S>& net, const typename S::scalar* in, typename S::
 
 std::string describe(const char* what, const Dual& d) {
   char text[240];
-  std::snprintf(text, sizeof text, "%s %.3g (%d of %d in the other coordinate; there vs float64: PyTorch %.3g, ours %.3g)",
+  std::snprintf(text, sizeof text, "%s %.3g (%d of %d through the belief; there vs float64: PyTorch %.3g, ours %.3g)",
                 what, d.worst, d.other, d.count, d.pytorch_far, d.ours_far);
   return text;
 }
@@ -249,7 +262,7 @@ void check_float(const std::string& config, int min_rows = 20) {
   CHECK(e.split == 0);
   for (const Dual* d : {&e.median, &e.quantile, &e.within, &e.metres}) {
     CHECK(d->failed == 0);
-    // The other coordinate is for the rare ill-conditioned beam, not a way round a systematic error.
+    // Through the belief is for the rare ill-conditioned beam, not a way round a systematic error.
     CHECK(d->other * 100 <= d->count);
   }
   if (S::head::components == 1) CHECK(e.quantile.other + e.median.other == 0);  // closed form: well conditioned
