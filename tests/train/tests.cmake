@@ -19,6 +19,26 @@ if(HALLUCINATE_HAS_MARCH_NATIVE)
   target_compile_options(train_parity_test_native PRIVATE -march=native)
 endif()
 
+# The losses beyond RMSLE (NLL of the Laplace and mixture heads, pinball on the point head): the same
+# checks, goldens from python/make_head_train_goldens.py.
+set(_hl_head_train_golden ${HALLUCINATE_GOLDEN_DIR}/train_heads)
+add_custom_command(
+  OUTPUT ${_hl_head_train_golden}/stamp
+  COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/make_head_train_goldens.py --out ${_hl_head_train_golden}
+  COMMAND ${CMAKE_COMMAND} -E touch ${_hl_head_train_golden}/stamp
+  DEPENDS ${PROJECT_SOURCE_DIR}/python/make_head_train_goldens.py ${PROJECT_SOURCE_DIR}/python/make_train_goldens.py
+          ${_hl_ref_sources}
+  COMMENT "PyTorch: writing head training parity goldens")
+add_custom_target(hallucinate_head_train_goldens ALL DEPENDS ${_hl_head_train_golden}/stamp)
+hallucinate_test(train_head_parity_test train/head_parity_test.cpp)
+add_dependencies(train_head_parity_test hallucinate_head_train_goldens)
+set_tests_properties(train_head_parity_test PROPERTIES COST 900)
+if(HALLUCINATE_HAS_MARCH_NATIVE)
+  hallucinate_test(train_head_parity_test_native train/head_parity_test.cpp)
+  add_dependencies(train_head_parity_test_native hallucinate_head_train_goldens)
+  target_compile_options(train_head_parity_test_native PRIVATE -march=native)
+endif()
+
 hallucinate_test(train_data_test train/data_test.cpp)
 add_dependencies(train_data_test hallucinate_train_goldens)
 

@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "../gamma.hpp"
+#include "../head.hpp"
 #include "kernels.hpp"
+#include "losses.hpp"
 #include "parameters.hpp"
 #include "pool.hpp"
 
@@ -49,9 +51,14 @@ class Backprop {
   static constexpr int beams = S::beams;
   static constexpr double momentum = 0.1;  // PyTorch's BatchNorm default
   static constexpr int max_channels = 1024;
+  using head_type = typename S::head;
+  static constexpr bool distribution = is_distribution_head<head_type>;
+  static constexpr int head_channels = S::head_channels;
 
-  Backprop(Parameters<S>& params, WorkerPool& pool, int max_batch, double bn_eps = 1e-5)
-      : p_(params), pool_(pool), max_batch_(max_batch), eps_(bn_eps) {
+  // loss: what the step minimises (losses.hpp); the default is the head's own (RMSLE for the point
+  // head, as before, and NLL for a distributional one). A loss the head cannot use throws.
+  Backprop(Parameters<S>& params, WorkerPool& pool, int max_batch, double bn_eps = 1e-5, Loss loss = Loss{})
+      : p_(params), pool_(pool), max_batch_(max_batch), eps_(bn_eps), objective_(resolve_loss<head_type>(loss)) {
     const int share = (max_batch + pool.size() - 1) / pool.size();
     work_.resize(static_cast<std::size_t>(pool.size()));
     for (auto& w : work_) allocate(w, share);
@@ -66,7 +73,7 @@ class Backprop {
     for_each_layer<S>([&](auto li) { transpose<decltype(li)::value>(); });
   }
 
-  // Forward and backward on x, y [batch][beams] (scaled, y the target): returns the batch RMSLE.
+  // Forward and backward on x, y [batch][beams] (scaled, y the target): returns the batch loss.
   // Afterwards gradient() holds d loss / d parameter (trainer layout) and the running statistics
   // have moved one step, as PyTorch's forward in train mode moves them.
   double forward_backward(const T* x, const T* y, int batch) {
@@ -91,6 +98,9 @@ class Backprop {
   }
 
   const std::vector<T>& gradient() const noexcept { return gradient_; }
+  // The last batch's RMSLE of the point output or of the belief's median (the loss itself for rmsle).
+  double rmsle() const noexcept { return rmsle_; }
+  const Loss& loss() const noexcept { return objective_; }
 
  private:
   // Reduction slots: per layer mean, variance, sum dh, sum dh * xhat; then the loss.
@@ -298,6 +308,7 @@ class Backprop {
 
   // Last layer's output: ReLU, clamp(max = 1), ^gamma; then the batch RMSLE on scaled values.
   void head(Work& w, int t) {
+    if (objective_.kind != LossKind::rmsle) return head_loss(w, t);
     constexpr int l = L - 1;
     const Stats& st = w.stats[l];
     double* s = slot(t, 4 * L);
@@ -319,6 +330,70 @@ class Backprop {
     double total = 0.0;
     combine(4 * L, 1, &total);
     loss_ = std::sqrt(total / (static_cast<double>(batch_) * beams));
+    rmsle_ = loss_;
+  }
+
+  // The last BatchNorm's output of beam r, every head channel.
+  static void head_inputs(const Work& w, int b, int r, T* h) noexcept {
+    const Stats& st = w.stats[L - 1];
+    const T* zr = w.z[L - 1].row(b, r);
+    for (int c = 0; c < head_channels; ++c) h[c] = zr[c] * st.scale[c] + st.shift[c];
+  }
+
+  // The pinball and NLL losses (mean over the batch's beams), and beside them the RMSLE of the
+  // point output or of the belief's median, for the logs.
+  void head_loss(Work& w, int t) {
+    double* s = slot(t, 4 * L);
+    double sum = 0.0, squared = 0.0;
+    const T q = static_cast<T>(objective_.quantile);
+    for (int b = 0; b < w.count; ++b)
+      for (int r = 0; r < beams; ++r) {
+        T h[head_channels];
+        head_inputs(w, b, r, h);
+        const T y = w.target[static_cast<std::size_t>(b) * beams + r];
+        T yhat;
+        if constexpr (distribution) {
+          sum += static_cast<double>(beam_nll<head_type>(h, y, T(1), static_cast<T*>(nullptr)));
+          Belief<T, head_type::components, 1> belief;
+          decode_belief<head_type, T, 1>(h, T(1), belief);
+          quantile(belief, T(0.5), &yhat);
+        } else {
+          T c = h[0] > T(0) ? h[0] : T(0);
+          c = c < T(1) ? c : T(1);
+          yhat = gamma_power<typename S::gamma>(c);
+          sum += static_cast<double>(pinball(y, yhat, q, static_cast<T*>(nullptr)));
+        }
+        const double d = std::log(static_cast<double>(yhat) + 1.0) - std::log(static_cast<double>(y) + 1.0);
+        squared += d * d;
+      }
+    s[0] = sum;
+    s[1] = squared;
+    pool_.barrier(t);
+    double total[2] = {0.0, 0.0};
+    combine(4 * L, 2, total);
+    const double n = static_cast<double>(batch_) * beams;
+    loss_ = total[0] / n;
+    rmsle_ = std::sqrt(total[1] / n);
+  }
+
+  // d loss / d h for every head channel of beam r (pinball, nll), before the BatchNorm backward.
+  void head_loss_gradient(const Work& w, int b, int r, T* dh) const noexcept {
+    T h[head_channels];
+    head_inputs(w, b, r, h);
+    const T unit = static_cast<T>(1.0 / (static_cast<double>(batch_) * beams));
+    const T y = w.target[static_cast<std::size_t>(b) * beams + r];
+    if constexpr (distribution) {
+      beam_nll<head_type>(h, y, unit, dh);
+    } else {
+      // PyTorch: ReLU passes where h > 0, clamp(max = 1) where its input <= 1.
+      if (!(h[0] > T(0)) || h[0] > T(1)) {
+        dh[0] = T(0);
+        return;
+      }
+      T dyhat;
+      pinball(y, gamma_power<typename S::gamma>(h[0]), static_cast<T>(objective_.quantile), &dyhat);
+      dh[0] = unit * dyhat * gamma_slope<typename S::gamma>(h[0]);
+    }
   }
 
   // d loss / d h (the last BatchNorm's output), before the BatchNorm backward.
@@ -368,7 +443,11 @@ class Backprop {
         const T* zr = z.row(b, r);
         T* dzr = dz.row(b, r);  // holds dh until the BatchNorm gradient overwrites it below
         if constexpr (l == L - 1) {
-          for (int o = 0; o < Out; ++o) dzr[o] = head_gradient(w, b, r, zr[o] * st.scale[o] + st.shift[o]);
+          if (objective_.kind == LossKind::rmsle) {
+            for (int o = 0; o < Out; ++o) dzr[o] = head_gradient(w, b, r, zr[o] * st.scale[o] + st.shift[o]);
+          } else {
+            head_loss_gradient(w, b, r, dzr);
+          }
         } else {
           const T* dr = w.dx[l + 1].row(b, r);
           for (int o = 0; o < Out; ++o) dzr[o] = zr[o] * st.scale[o] + st.shift[o] > T(0) ? dr[o] : T(0);
@@ -459,8 +538,9 @@ class Backprop {
   WorkerPool& pool_;
   int max_batch_;
   double eps_;
+  Loss objective_;
   int batch_ = 0;
-  double loss_ = 0.0;
+  double loss_ = 0.0, rmsle_ = 0.0;
   std::vector<Work> work_;
   bool transposed_stale_ = false;
   std::vector<T> gradient_;

@@ -1,0 +1,170 @@
+#!/usr/bin/python3
+"""Writes the training-parity goldens of the losses beyond RMSLE (include/hallucinate/train/losses.hpp),
+from PyTorch in train mode, in the layout of make_train_goldens.py (start state_dict, 10 batches, loss
+and every gradient on the first batch, running statistics after it, state_dict after 10 Adam steps),
+for float64 and float32:
+
+    laplace_add_g2       Laplace head (2 channels), negative log-likelihood
+    mixture2_add_g2      mixture of 2 Laplace (6 channels), negative log-likelihood
+    pinball_add_g2_q0.2  point head, pinball loss at level 0.2
+    pinball_none_g1_2_q0.9  point head, no skip, gamma 1/2, pinball at level 0.9
+
+The heads are written out here from include/hallucinate/head.hpp's formulas (last layer's channels: K
+locations clamp(v, 0, 1)^gamma, K scales min_scale + softplus(v), K weight logits -> softmax), on the
+reference AutoEncoder's encoder and decoder with its last layer widened to the head's channels.
+
+    /usr/bin/python3 python/make_head_train_goldens.py --out build/golden/train_heads
+"""
+import argparse
+import os
+import sys
+from fractions import Fraction
+
+import torch
+import torch.nn as nn
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from hallucinate_ref import make_model, save_file  # noqa: E402
+from make_train_goldens import BATCH, DTYPES, STEPS, scenes, start  # noqa: E402
+
+MIN_SCALE = 1.0 / 4096.0  # head.hpp's min_scale
+
+# name, skip, gamma, head components (0: point head), pinball level (None: nll)
+CONFIGS = [("laplace_add_g2", "add", Fraction(2), 1, None),
+           ("mixture2_add_g2", "add", Fraction(2), 2, None),
+           ("pinball_add_g2_q0.2", "add", Fraction(2), 0, 0.2),
+           ("pinball_none_g1_2_q0.9", "none", Fraction(1, 2), 0, 0.9)]
+
+
+def channels_of(components):
+    return 1 if components == 0 else (2 if components == 1 else 3 * components)
+
+
+def build(skip, gamma, components):
+    model = make_model("authors", skip=skip, gamma=gamma)
+    c = channels_of(components)
+    if c != 1:  # the last ConvTranspose1d and its BatchNorm give the head's channels
+        last = model.convs[-1]
+        model.convs[-1] = nn.ConvTranspose1d(last.in_channels, c, last.kernel_size, last.stride, last.padding,
+                                             last.output_padding)
+        model.bns[-1] = nn.BatchNorm1d(c)
+    return model
+
+
+def raw(model, x):
+    """The last BatchNorm's output [batch, C, N]: the reference's layers, without the last ReLU."""
+    depth = len(model.channels)
+    h = x.unsqueeze(1)
+    encoded = []
+    for i in range(depth):
+        h = torch.relu(model.bns[i](model.convs[i](h)))
+        encoded.append(h)
+    for j in range(depth):
+        h = model.bns[depth + j](model.convs[depth + j](h))
+        if j < depth - 1:
+            h = torch.relu(h)
+            if model.skip == "add":
+                h = h + encoded[depth - 2 - j]
+    return h
+
+
+def power(c, gamma):
+    return c ** (float(gamma) if gamma.denominator != 1 else int(gamma))
+
+
+def location(v, gamma):
+    # clamp(v, 0, 1)^gamma, written as the point head's ReLU then clamp(max = 1): the same value, and
+    # the same gradient mask (0 < v <= 1) as the point head's backward.
+    return power(torch.clamp(torch.relu(v), max=1.0), gamma)
+
+
+def softplus(s):
+    return torch.clamp(s, min=0.0) + torch.log1p(torch.exp(-torch.abs(s)))
+
+
+def loss_of(model, x, y, gamma, components, q):
+    v = raw(model, x)
+    if components == 0:
+        yhat = location(v[:, 0], gamma)
+        d = y - yhat
+        return torch.where(d >= 0, q * d, (q - 1) * d).mean()
+    k = components
+    mu = location(v[:, :k], gamma)
+    b = MIN_SCALE + softplus(v[:, k:2 * k])
+    yk = y.unsqueeze(1)
+    if k == 1:
+        return (torch.log(2 * b) + torch.abs(yk - mu) / b).mean()
+    logw = torch.log_softmax(v[:, 2 * k:3 * k], dim=1)
+    a = logw - torch.log(2 * b) - torch.abs(yk - mu) / b
+    return (-torch.logsumexp(a, dim=1)).mean()
+
+
+def start_head(model, gen, components):
+    """make_train_goldens.start, then the last BatchNorm per channel: locations 0.5 +- 0.3 (ReLU and
+    clamp both cut some beams), scales around softplus(-3) = 0.05 (a few metres), logits +-1."""
+    start(model, gen)
+    if components == 0:
+        return
+    k = components
+    with torch.no_grad():
+        bn = model.bns[-1]
+        bn.weight[:k], bn.bias[:k] = 0.3, 0.5
+        bn.weight[k:2 * k], bn.bias[k:2 * k] = 0.5, -3.0
+        if k > 1:
+            bn.weight[2 * k:], bn.bias[2 * k:] = 1.0, 0.0
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    args = p.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    torch.set_num_threads(1)
+    seed = 40
+    for name0, skip, gamma, components, q in CONFIGS:
+        seed += 1
+        gen = torch.Generator().manual_seed(seed)
+        torch.manual_seed(seed)
+        base = build(skip, gamma, components).double()
+        start_head(base, gen, components)
+        xs, ys = zip(*(scenes(gen, BATCH, base.beams) for _ in range(STEPS)))
+        for dname, dtype in DTYPES.items():
+            name = f"{name0}_{dname}"
+            model = build(skip, gamma, components).to(dtype)
+            model.load_state_dict(base.state_dict())
+            model.train()
+            x, y = torch.stack(xs).to(dtype), torch.stack(ys).to(dtype)
+            save_file(model.state_dict(), os.path.join(args.out, name + ".start.safetensors"),
+                      {"provenance": "python/make_head_train_goldens.py", "config": name})
+            save_file({"x": x, "y": y}, os.path.join(args.out, name + ".batches.safetensors"))
+            start_state = {kk: vv.clone() for kk, vv in model.state_dict().items()}
+
+            model.zero_grad()
+            loss = loss_of(model, x[0], y[0], gamma, components, q)
+            loss.backward()
+            grads = {"loss": loss.detach().reshape(1)}
+            for kk, vv in model.named_parameters():
+                grads["grad." + kk] = vv.grad
+            for kk, vv in model.state_dict().items():
+                if "running" in kk:
+                    grads["after." + kk] = vv
+            save_file(grads, os.path.join(args.out, name + ".grads.safetensors"))
+
+            model.load_state_dict(start_state)
+            opt = torch.optim.Adam(model.parameters(), lr=1e-3)
+            losses = []
+            for s in range(STEPS):
+                opt.zero_grad()
+                loss = loss_of(model, x[s], y[s], gamma, components, q)
+                loss.backward()
+                opt.step()
+                losses.append(loss.item())
+            out = dict(model.state_dict())
+            out["losses"] = torch.tensor(losses, dtype=torch.float64)
+            save_file(out, os.path.join(args.out, name + ".adam.safetensors"))
+            print(f"{name}: loss {grads['loss'].item():.6f}")
+    print(f"head training goldens written to {args.out}")
+
+
+if __name__ == "__main__":
+    main()
