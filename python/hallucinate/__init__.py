@@ -41,7 +41,9 @@ class Hallucinator(_CoreHallucinator):
       sentinel_tolerance [m]; nan, below_range_min: 'no_return' | 'too_close';
       fusion: 'conservative' | 'raw'; invalid_beams: 'keep_input' | 'finite';
       overlap (beams, -1: half a window); align_windows; ring (a 360 deg laser); ring_start [rad];
-      unseen: 'no_return' | 'too_close'; horizon [m] (0: min(range_max, max_range)).
+      unseen: 'no_return' | 'too_close'; horizon [m] (0: min(range_max, max_range));
+      risk (distributional models: the level a of the fused range r_a, P(obstacle nearer) = a;
+      0.5, the median, by default); within_distance [m] (for process_with_belief's probability).
 
     Several lasers merged into one ring are not offered yet (the C++ Hallucinator does that).
     Raises ValueError for a geometry or option it cannot serve, with the C++ message.
@@ -71,6 +73,12 @@ class Hallucinator(_CoreHallucinator):
     def process_with_report(self, ranges, out=None):
         """As process(), and the Report of the input beams' states (summed over the scans)."""
         return self._process(ranges, out)
+
+    def process_with_belief(self, ranges):
+        """A distributional model (``model.head != 'point'``): (fused, spread, p_within, report) for
+        float32 [count] or [scans, count] ranges: the fused r_a, each beam's spread [m] (the belief's
+        standard deviation) and P(an obstacle nearer than ``within_distance``)."""
+        return self._process_belief(ranges)
 
     def __repr__(self):
         return (f"<hallucinate.Hallucinator {self.count} beams from {self.angle_min:.4f} rad by "

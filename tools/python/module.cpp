@@ -174,7 +174,8 @@ class Hallucinator {
                float range_max, py::object angle_max, const std::string& sanitising, py::object no_return_at,
                float sentinel_tolerance, const std::string& nan, const std::string& below_range_min,
                const std::string& fusion, const std::string& invalid_beams, int overlap, bool align_windows,
-               bool ring, double ring_start, const std::string& unseen, float horizon)
+               bool ring, double ring_start, const std::string& unseen, float horizon, float risk,
+               float within_distance)
       : model_(model) {
     Setup setup;
     scan::ScanGeometry& g = setup.geometry;
@@ -205,6 +206,11 @@ class Hallucinator {
     o.ring_start = ring_start;
     o.unseen = choose<Reading>("unseen", unseen, {{"no_return", Reading::no_return}, {"too_close", Reading::too_close}});
     o.horizon = horizon;
+    o.risk = risk;
+    o.within_distance = within_distance;
+    if (model.weights().shape.head == HeadKind::point && (risk != 0.5f || within_distance != 0.0f))
+      throw py::value_error("risk and within_distance need a distributional head; this model has a point head (" +
+                            cli::describe(model.weights().shape) + ")");
 
     std::string error;
     std::unique_ptr<cli::Model> m = cli::make_model(model.weights().shape, error);
@@ -230,6 +236,30 @@ class Hallucinator {
         total.add(m->process(r.in + row * count(), r.out + row * count()));
     }
     return py::make_tuple(r.result, total);
+  }
+
+  // A distributional head: the fused ranges, each beam's spread [m] and P(obstacle within
+  // within_distance), all of the input's shape.
+  py::tuple process_belief(py::handle ranges) {
+    if (model_.weights().shape.head == HeadKind::point)
+      throw py::value_error("process_with_belief needs a distributional head; this model has a point head (" +
+                            cli::describe(model_.weights().shape) + ")");
+    Rows r = checked_rows(ranges, py::none(), count(), "ranges");
+    py::array_t<float> spread(r.result.request().shape), within(r.result.request().shape);
+    float* sp = spread.mutable_data();
+    float* wi = within.mutable_data();
+    ReportCounts total;
+    Instances::Lease m = pool_->acquire();
+    {
+      py::gil_scoped_release unlocked;
+      const py::ssize_t n = count();
+      for (py::ssize_t row = 0; row < r.count; ++row) {
+        total.add(m->process(r.in + row * n, r.out + row * n));
+        std::copy(m->spread(), m->spread() + n, sp + row * n);
+        std::copy(m->probability_within(), m->probability_within() + n, wi + row * n);
+      }
+    }
+    return py::make_tuple(r.result, spread, within, total);
   }
 
  private:
@@ -275,6 +305,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("path", [](const Model& x) { return x.weights().path; })
       .def_property_readonly("spec", [](const Model& x) { return hallucinate::cli::describe(x.weights().shape); },
                              "'126 beams, skip add, gamma 2'")
+      .def_property_readonly("head", [](const Model& x) { return hallucinate::head_name(x.weights().shape.head); },
+                             "'point' (one range per beam), 'laplace' or 'laplace_mixture' (a belief per beam)")
+      .def_property_readonly("components", [](const Model& x) { return x.weights().shape.components; },
+                             "the belief's Laplace components per beam (1 for point and laplace)")
       .def("infer", [](Model& x, py::handle scaled, py::handle out) { return x.run(scaled, out, false, "scaled"); },
            py::arg("scaled"), py::arg("out") = py::none(),
            "The network's own interface: float32 [N] or [scans, N] of range / max_range in [0, 1], the same\n"
@@ -303,14 +337,15 @@ PYBIND11_MODULE(_core, m) {
                            "the same angles. Raises ValueError for a geometry or option it cannot serve.")
       .def(py::init<const Model&, float, float, int, float, float, py::object, const std::string&, py::object, float,
                     const std::string&, const std::string&, const std::string&, const std::string&, int, bool, bool,
-                    double, const std::string&, float>(),
+                    double, const std::string&, float, float, float>(),
            py::arg("model"), py::kw_only(), py::arg("angle_min"), py::arg("angle_increment"), py::arg("count"),
            py::arg("range_min"), py::arg("range_max"), py::arg("angle_max") = py::none(),
            py::arg("sanitising") = "rep117", py::arg("no_return_at") = py::none(),
            py::arg("sentinel_tolerance") = 5e-4f, py::arg("nan") = "no_return", py::arg("below_range_min") = "too_close",
            py::arg("fusion") = "conservative", py::arg("invalid_beams") = "keep_input", py::arg("overlap") = -1,
            py::arg("align_windows") = true, py::arg("ring") = false, py::arg("ring_start") = -M_PI,
-           py::arg("unseen") = "no_return", py::arg("horizon") = 0.0f)
+           py::arg("unseen") = "no_return", py::arg("horizon") = 0.0f, py::arg("risk") = 0.5f,
+           py::arg("within_distance") = 0.0f)
       .def_property_readonly("count", &Hallucinator::count, "beams per scan, in and out")
       .def_property_readonly("model", &Hallucinator::model)
       .def_property_readonly("angle_min", [](const Hallucinator& h) { return h.geometry().angle_min; })
@@ -321,7 +356,9 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("fusion", [](const Hallucinator& h) {
         return h.options().fusion == hallucinate::scan::Fusion::raw ? "raw" : "conservative"; })
       .def_property_readonly("nan", [](const Hallucinator& h) { return reading_name(h.options().sanitising.nan); })
-      .def("_process", &Hallucinator::process, py::arg("ranges"), py::arg("out") = py::none());
+      .def_property_readonly("risk", [](const Hallucinator& h) { return h.options().risk; })
+      .def("_process", &Hallucinator::process, py::arg("ranges"), py::arg("out") = py::none())
+      .def("_process_belief", &Hallucinator::process_belief, py::arg("ranges"));
 
   py::dict logs;
   for (const auto& log : hallucinate::formats::carmen_logs) {
