@@ -21,6 +21,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <ratio>
 #include <type_traits>
@@ -87,9 +89,63 @@ inline constexpr bool is_distribution_head = H::kind != HeadKind::point;
 // where the laser is exactly right. A power of two, so it is the same number in float and double.
 inline constexpr double min_scale = 1.0 / 4096.0;
 
+// Data-independent time: libm's exp leaves its fast path for arguments of large magnitude (|x| >= 88
+// in float, >= 512 in double) and log1p takes a different path for each range of its argument, so
+// the instruction count would depend on the beam. Every exp here has a non-positive argument, held
+// above exp_floor (whose exp is still a normal number); log1p of [0, 1] is a fixed series.
+namespace detail {
+// c ? a : b without a branch: a compiler may turn a ternary on scalars into a jump (it did, around
+// the clamps, the cdf's two sides and the bisection), which makes the instruction count depend on
+// the data. The bits of a or b, unchanged.
+template <class T>
+inline T select(bool c, T a, T b) noexcept {
+  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+  static_assert(sizeof(T) == sizeof(U), "hallucinate: select needs float or double");
+  U ua, ub;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  const U mask = U(0) - static_cast<U>(c);
+  const U r = (ua & mask) | (ub & ~mask);
+  T out;
+  std::memcpy(&out, &r, sizeof out);
+  return out;
+}
+template <class T>
+inline constexpr T exp_floor = std::is_same<T, float>::value ? T(-87) : T(-500);
+// exp(x) for x <= 0; below exp_floor (float: exp < 1.7e-38) it gives exp(exp_floor).
+template <class T>
+inline T exp_nonpositive(T x) noexcept {
+  return std::exp(select(x > exp_floor<T>, x, exp_floor<T>));  // NaN -> the floor
+}
+// log1p(e) for e in [0, 1]: 2 atanh(t), t = e / (2 + e) <= 1/3, by its series 2t + 2t t^2 (1/3 + t^2/5
+// + ...) in a fixed number of terms (truncated below 1e-9 relative for float, 2e-18 for double). Float
+// runs it in double: within 0.52 ulp of log1p (double: 2 ulp).
+// 1/(2k+1) + t2 (1/(2k+3) + t2 (... 1/(2 Terms + 1))), the coefficients folded at compile time.
+template <int k, int Terms>
+inline double atanh_tail(double t2) noexcept {
+  if constexpr (k == Terms) {
+    return 1.0 / (2 * Terms + 1);
+  } else {
+    return 1.0 / (2 * k + 1) + t2 * atanh_tail<k + 1, Terms>(t2);
+  }
+}
+template <int Terms>
+inline double log1p_series(double e) noexcept {
+  const double t = e / (2.0 + e), t2 = t * t;
+  const double two_t = 2.0 * t;
+  return two_t + two_t * (t2 * atanh_tail<1, Terms>(t2));
+}
+template <class T>
+inline T log1p_unit(T e) noexcept {
+  static_assert(std::is_same<T, float>::value || std::is_same<T, double>::value, "hallucinate: float or double");
+  return std::is_same<T, float>::value ? static_cast<T>(log1p_series<7>(static_cast<double>(e)))
+                                       : static_cast<T>(log1p_series<17>(static_cast<double>(e)));
+}
+}  // namespace detail
+
 template <class T>
 inline T softplus(T s) noexcept {
-  return (s > T(0) ? s : T(0)) + std::log1p(std::exp(-std::fabs(s)));
+  return detail::select(s > T(0), s, T(0)) + detail::log1p_unit(detail::exp_nonpositive(-std::fabs(s)));
 }
 
 // Per-beam belief over the true range, K components, N beams, in the units of the call that made
@@ -114,15 +170,15 @@ inline void decode_belief(const T* raw, T unit, Belief<T, H::components, N>& b) 
     T logits_max = T(0);
     if constexpr (K > 1) {
       logits_max = v[2 * K];
-      for (int k = 1; k < K; ++k) logits_max = v[2 * K + k] > logits_max ? v[2 * K + k] : logits_max;
+      for (int k = 1; k < K; ++k) logits_max = detail::select(v[2 * K + k] > logits_max, v[2 * K + k], logits_max);
     }
     T total = T(0);
     for (int k = 0; k < K; ++k) {
-      T c = v[k] > T(0) ? v[k] : T(0);  // NaN -> 0, as the point head
-      c = c < T(1) ? c : T(1);
+      T c = detail::select(v[k] > T(0), v[k], T(0));  // NaN -> 0, as the point head
+      c = detail::select(c < T(1), c, T(1));
       b.location[k][i] = gamma_power<typename H::gamma>(c) * unit;
       b.scale[k][i] = (T(min_scale) + softplus(v[K + k])) * unit;
-      const T e = K > 1 ? std::exp(v[2 * K + k] - logits_max) : T(1);
+      const T e = K > 1 ? detail::exp_nonpositive(v[2 * K + k] - logits_max) : T(1);
       b.weight[k][i] = e;
       total += e;
     }
@@ -131,21 +187,27 @@ inline void decode_belief(const T* raw, T unit, Belief<T, H::components, N>& b) 
 }
 
 namespace detail {
-// One Laplace component's P(true range < r).
+// One Laplace component's P(true range < r): 0.5 exp(z) below the location, 1 - 0.5 exp(-z) above,
+// from the one exp(-|z|) both need, so neither side is a branch.
 template <class T>
 inline T laplace_cdf(T r, T mu, T b) noexcept {
   const T z = (r - mu) / b;
-  return z < T(0) ? T(0.5) * std::exp(z) : T(1) - T(0.5) * std::exp(-z);
+  const T half_tail = T(0.5) * exp_nonpositive(-std::fabs(z));
+  return select(z < T(0), half_tail, T(1) - half_tail);
 }
-// One component's a-quantile (a in (0, 1)).
+// A Laplace's a-quantile is mu + b * log_tail(a), the same log_tail for every beam (a in (0, 1)).
 template <class T>
-inline T laplace_quantile(T a, T mu, T b) noexcept {
-  return a < T(0.5) ? mu + b * std::log(T(2) * a) : mu - b * std::log(T(2) * (T(1) - a));
+inline T log_tail(T a) noexcept {
+  return a < T(0.5) ? std::log(T(2) * a) : -std::log(T(2) * (T(1) - a));
+}
+template <class T>
+inline T laplace_quantile(T tail, T mu, T b) noexcept {
+  return mu + b * tail;
 }
 template <class T>
 inline T clamp_to(T v, T lo, T hi) noexcept {
-  v = v > lo ? v : lo;  // NaN -> lo
-  return v < hi ? v : hi;
+  v = select(v > lo, v, lo);  // NaN -> lo
+  return select(v < hi, v, hi);
 }
 }  // namespace detail
 
@@ -168,19 +230,20 @@ inline T cumulative(const Belief<T, K, N>& b, int i, T r) noexcept {
 template <class T, int K, int N>
 inline void quantile(const Belief<T, K, N>& b, T a, T* out) noexcept {
   a = detail::clamp_to(a, T(1e-6), T(1) - T(1e-6));
+  const T tail = detail::log_tail(a);
   for (int i = 0; i < N; ++i) {
-    T lo = detail::laplace_quantile(a, b.location[0][i], b.scale[0][i]), hi = lo;
+    T lo = detail::laplace_quantile(tail, b.location[0][i], b.scale[0][i]), hi = lo;
     for (int k = 1; k < K; ++k) {
-      const T q = detail::laplace_quantile(a, b.location[k][i], b.scale[k][i]);
-      lo = q < lo ? q : lo;
-      hi = q > hi ? q : hi;
+      const T q = detail::laplace_quantile(tail, b.location[k][i], b.scale[k][i]);
+      lo = detail::select(q < lo, q, lo);
+      hi = detail::select(q > hi, q, hi);
     }
     if constexpr (K > 1) {
       for (int s = 0; s < quantile_steps<T>; ++s) {
         const T mid = T(0.5) * (lo + hi);
         const bool below = cumulative(b, i, mid) < a;
-        lo = below ? mid : lo;
-        hi = below ? hi : mid;
+        lo = detail::select(below, mid, lo);
+        hi = detail::select(below, hi, mid);
       }
     }
     out[i] = detail::clamp_to(T(0.5) * (lo + hi), T(0), b.upper);

@@ -6,6 +6,7 @@ Channel order of the last layer ([batch, C, N]): the K locations, the K scales, 
 the K weight logits. From the raw channel values v (no ReLU on any of them):
     location_k = clamp(v_k, 0, 1) ** gamma
     scale_k    = MIN_SCALE + softplus(v_{K+k}),  softplus(s) = max(s, 0) + log1p(exp(-|s|))
+(head.hpp evaluates log1p by a fixed series within 0.52 ulp in float32; torch's log1p here.)
     weight_k   = softmax(v_{2K..3K-1})_k        (1 for a single Laplace)
 A belief is over the scaled true range (range / max_range); in metres multiply location and scale
 by max_range (`unit`)."""
@@ -38,9 +39,19 @@ def gamma_power(c, gamma):
     return c ** (int(g) if g.denominator == 1 else float(g))
 
 
+def exp_floor(dtype):
+    """head.hpp's exp_floor: every exp of the heads has a non-positive argument held above it (so that
+    libm's exp stays on one path); below it the result is under 1.7e-38 in float32 anyway."""
+    return -87.0 if dtype == torch.float32 else -500.0
+
+
+def exp_nonpositive(x):
+    return torch.exp(torch.clamp(x, min=exp_floor(x.dtype)))
+
+
 def softplus(s):
     """head.hpp's softplus, not torch's (which switches to s above a threshold)."""
-    return torch.clamp(s, min=0.0) + torch.log1p(torch.exp(-s.abs()))
+    return torch.clamp(s, min=0.0) + torch.log1p(exp_nonpositive(-s.abs()))
 
 
 @dataclass
@@ -67,7 +78,7 @@ def decode(raw, head, gamma, components=1, unit=1.0):
     scale = (MIN_SCALE + softplus(raw[:, K:2 * K])) * unit
     if K > 1:
         logits = raw[:, 2 * K:3 * K]
-        e = torch.exp(logits - logits.max(dim=1, keepdim=True).values)
+        e = exp_nonpositive(logits - logits.max(dim=1, keepdim=True).values)
         total = e[:, 0]
         for k in range(1, K):
             total = total + e[:, k]
@@ -80,7 +91,8 @@ def decode(raw, head, gamma, components=1, unit=1.0):
 def laplace_cdf(r, mu, b):
     """One component's P(true range < r)."""
     z = (r - mu) / b
-    return torch.where(z < 0, 0.5 * torch.exp(z), 1.0 - 0.5 * torch.exp(-z))
+    half_tail = 0.5 * exp_nonpositive(-z.abs())
+    return torch.where(z < 0, half_tail, 1.0 - half_tail)
 
 
 def laplace_quantile(a, mu, b):

@@ -1,4 +1,8 @@
-// Runs infer once on one kind of input, inside run_once(), for callgrind to count instructions.
+// Runs one inference on one kind of input, inside run_once(), for callgrind to count instructions.
+// HEAD: point (the paper's, infer), or laplace / mixture, whose run_once also decodes the belief and
+// takes a quantile, probability_within and the spread: the head.hpp functions a caller runs. For
+// those, run_once_head also runs the head alone on last-layer values of the same kind (wider than a
+// network gives: up to +-100, infinities, NaN), since the network maps most inputs to similar ones.
 // Built for x86-64-v3 (valgrind 3.19 cannot decode AVX-512).
 #include <cmath>
 #include <cstdio>
@@ -8,34 +12,98 @@
 
 #include <hallucinate/hallucinate.hpp>
 
-using Net = hallucinate::Network<hallucinate::DefaultSpec>;
+namespace hl = hallucinate;
 
-__attribute__((noinline)) void run_once(const Net& net, const Net::Scan& in, Net::Scan& out, Net::Workspace& ws) {
-  net.infer(in, out, ws);
+// The calls counted. Overloads, not a template: callgrind's --toggle-collect='run_once*' matches the
+// demangled name, which for a function template starts with its return type.
+template <class Net>
+inline void calls(const Net& net, const typename Net::Scan& in, typename Net::Scan& out, typename Net::Scan& spread,
+                  typename Net::Workspace& ws, typename Net::Belief& belief) {
+  if constexpr (Net::distribution) {
+    net.infer(in, out, ws);  // the median
+    net.hallucinate_at_risk(in.data(), 0.05f, out.data(), ws);
+    net.infer_belief(in.data(), belief, ws);
+    hl::probability_within(belief, 0.05f, spread.data());
+    hl::spread(belief, spread.data());
+    hl::quantile(belief, 0.1f, out.data());
+  } else {
+    (void)spread;
+    (void)belief;
+    net.infer(in, out, ws);
+  }
+}
+using PointNet = hl::Network<hl::DefaultSpec>;
+using LaplaceNet = hl::Network<hl::LaplaceSpec>;
+using MixtureNet = hl::Network<hl::MixtureSpec>;
+#define HALLUCINATE_RUN_ONCE(Net)                                                                                   \
+  __attribute__((noinline)) void run_once(const Net& net, const Net::Scan& in, Net::Scan& out, Net::Scan& spread, \
+                                          Net::Workspace& ws, Net::Belief& belief) {                                \
+    calls(net, in, out, spread, ws, belief);                                                                        \
+  }
+HALLUCINATE_RUN_ONCE(PointNet)
+HALLUCINATE_RUN_ONCE(LaplaceNet)
+HALLUCINATE_RUN_ONCE(MixtureNet)
+
+template <class Net>
+inline void head_calls(const float* raw, typename Net::Belief& belief, float* out) {
+  using H = typename Net::head;
+  hl::decode_belief<H, float, Net::beams>(raw, 30.0f, belief);
+  hl::quantile(belief, 0.05f, out);
+  hl::quantile(belief, 0.5f, out);
+  hl::probability_within(belief, 1.5f, out);
+  hl::spread(belief, out);
+}
+#define HALLUCINATE_RUN_ONCE_HEAD(Net)                                                                      \
+  __attribute__((noinline)) void run_once_head(const Net&, const float* raw, Net::Belief& belief, float* out) { \
+    head_calls<Net>(raw, belief, out);                                                                      \
+  }
+HALLUCINATE_RUN_ONCE_HEAD(LaplaceNet)
+HALLUCINATE_RUN_ONCE_HEAD(MixtureNet)
+
+float value_of(const char* kind, std::size_t i, float walls) {
+  float v = walls;
+  if (!std::strcmp(kind, "zeros")) v = 0.0f;
+  if (!std::strcmp(kind, "ones")) v = 1.0f;
+  if (!std::strcmp(kind, "nan")) v = std::numeric_limits<float>::quiet_NaN();
+  if (!std::strcmp(kind, "inf")) v = i % 2 ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+  if (!std::strcmp(kind, "denormal")) v = std::numeric_limits<float>::denorm_min() * static_cast<float>(i + 1);
+  if (!std::strcmp(kind, "huge")) v = i % 2 ? 3e38f : -3e38f;
+  return v;
+}
+
+template <class Spec>
+int run(const char* weights, const char* kind) {
+  using Net = hl::Network<Spec>;
+  auto net = std::make_unique<Net>();
+  auto ws = std::make_unique<typename Net::Workspace>();
+  auto belief = std::make_unique<typename Net::Belief>();
+  if (!hl::io::load_safetensors_file(weights, *net)) return 1;
+  typename Net::Scan in{}, out{}, spread{};
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = value_of(kind, i, 0.5f + 0.4f * std::sin(0.3f * static_cast<float>(i)));
+  run_once(*net, in, out, spread, *ws, *belief);
+  if constexpr (Net::distribution) {
+    constexpr std::size_t n = std::size_t(Net::beams) * Spec::head_channels;
+    auto raw = std::make_unique<float[]>(n);
+    for (std::size_t i = 0; i < n; ++i) raw[i] = value_of(kind, i, 100.0f * std::sin(0.37f * static_cast<float>(i)));
+    auto head_out = std::make_unique<float[]>(std::size_t(Net::beams));
+    run_once_head(*net, raw.get(), *belief, head_out.get());
+  }
+  for (float v : out)
+    if (!(v >= 0.0f && v <= 1.0f)) return 3;  // the output contract, checked on every kind as well
+  for (float v : spread)
+    if (!(v >= 0.0f && std::isfinite(v))) return 3;
+  return 0;
 }
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: instruction_count WEIGHTS KIND\n");
+  if (argc != 3 && argc != 4) {
+    std::fprintf(stderr, "usage: instruction_count WEIGHTS KIND [point|laplace|mixture]\n");
     return 2;
   }
-  auto net = std::make_unique<Net>();
-  auto ws = std::make_unique<Net::Workspace>();
-  if (!hallucinate::io::load_safetensors_file(argv[1], *net)) return 1;
-  const char* kind = argv[2];
-  Net::Scan in{}, out{};
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    float v = 0.5f + 0.4f * std::sin(0.3f * static_cast<float>(i));
-    if (!std::strcmp(kind, "zeros")) v = 0.0f;
-    if (!std::strcmp(kind, "ones")) v = 1.0f;
-    if (!std::strcmp(kind, "nan")) v = std::numeric_limits<float>::quiet_NaN();
-    if (!std::strcmp(kind, "inf")) v = i % 2 ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
-    if (!std::strcmp(kind, "denormal")) v = std::numeric_limits<float>::denorm_min() * static_cast<float>(i + 1);
-    if (!std::strcmp(kind, "huge")) v = i % 2 ? 3e38f : -3e38f;
-    in[i] = v;
-  }
-  run_once(*net, in, out, *ws);
-  for (float v : out)
-    if (!(v >= 0.0f && v <= 1.0f)) return 3;  // the output contract, checked on every kind as well
-  return 0;
+  const char* head = argc == 4 ? argv[3] : "point";
+  if (!std::strcmp(head, "point")) return run<hl::DefaultSpec>(argv[1], argv[2]);
+  if (!std::strcmp(head, "laplace")) return run<hl::LaplaceSpec>(argv[1], argv[2]);
+  if (!std::strcmp(head, "mixture")) return run<hl::MixtureSpec>(argv[1], argv[2]);
+  std::fprintf(stderr, "instruction_count: unknown head '%s'\n", head);
+  return 2;
 }

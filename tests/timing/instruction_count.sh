@@ -2,16 +2,16 @@
 # Counts the instructions infer executes (callgrind, inside run_once only) for several kinds of input
 # and fails unless every count is identical: the time of infer does not depend on the data.
 set -euo pipefail
-binary=$1 weights=$2 work=$3
+binary=$1 weights=$2 work=$3 head=${4:-point}
 command -v valgrind > /dev/null || { echo "valgrind not installed: cannot check instruction counts"; exit 1; }
 mkdir -p "$work"
 first=""
 for kind in walls zeros ones nan inf denormal huge; do
   out="$work/callgrind.$kind"
-  valgrind --tool=callgrind --toggle-collect='run_once*' --callgrind-out-file="$out" "$binary" "$weights" "$kind" \
+  valgrind --tool=callgrind --toggle-collect='run_once*' --callgrind-out-file="$out" "$binary" "$weights" "$kind" "$head" \
     > "$work/$kind.log" 2>&1 || { echo "run for $kind failed:"; tail -5 "$work/$kind.log"; exit 1; }
   count=$(grep -E '^(summary|totals):' "$out" | head -1 | awk '{print $2}')
-  echo "$kind: $count instructions"
+  echo "$head head, $kind: $count instructions"
   [ -n "$count" ] && [ "$count" -gt 100000 ] || { echo "no instructions counted for $kind"; exit 1; }
   if [ -z "$first" ]; then first=$count; elif [ "$count" != "$first" ]; then
     echo "instruction count of infer depends on the input ($kind: $count, walls: $first)"; exit 1; fi

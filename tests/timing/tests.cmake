@@ -6,3 +6,15 @@ add_dependencies(instruction_count hallucinate_goldens)
 add_test(NAME infer_instruction_count_is_data_independent
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/timing/instruction_count.sh $<TARGET_FILE:instruction_count>
           ${HALLUCINATE_GOLDEN_DIR}/authors_add_g2.safetensors ${CMAKE_CURRENT_BINARY_DIR}/callgrind)
+# The distributional heads: their decode, quantile (a mixture's bisection), probability_within, spread.
+foreach(_hl_head laplace mixture)
+  if(_hl_head STREQUAL "laplace")
+    set(_hl_head_weights head_laplace_authors_add_g2)
+  else()
+    set(_hl_head_weights head_mixture2_authors_add_g2)
+  endif()
+  add_test(NAME ${_hl_head}_head_instruction_count_is_data_independent
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/timing/instruction_count.sh $<TARGET_FILE:instruction_count>
+            ${HALLUCINATE_GOLDEN_DIR}/${_hl_head_weights}.safetensors ${CMAKE_CURRENT_BINARY_DIR}/callgrind-${_hl_head}
+            ${_hl_head})
+endforeach()
