@@ -6,7 +6,14 @@ if(TARGET hallucinate-embed)
             --name embedded_weights
     DEPENDS hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/stamp
     COMMENT "hallucinate-embed: golden weights -> header")
-  hallucinate_test(embedded_weights_test embed/embedded_weights_test.cpp ${_hl_embedded})
+  # The tool copies bytes, whatever the spec: a mixture head's file embeds the same way.
+  set(_hl_embedded_mixture ${CMAKE_CURRENT_BINARY_DIR}/embedded_mixture_weights.hpp)
+  add_custom_command(OUTPUT ${_hl_embedded_mixture}
+    COMMAND hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/head_mixture2_authors_add_g2.safetensors
+            ${_hl_embedded_mixture} --name embedded_mixture_weights
+    DEPENDS hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/stamp
+    COMMENT "hallucinate-embed: mixture head golden weights -> header")
+  hallucinate_test(embedded_weights_test embed/embedded_weights_test.cpp ${_hl_embedded} ${_hl_embedded_mixture})
   target_include_directories(embedded_weights_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
   # The tool refuses what is not a weights file, and leaves no header behind.
