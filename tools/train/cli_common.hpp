@@ -1,5 +1,5 @@
 // Shared by hallucinate-train and hallucinate-eval: argument reading, one-line errors, and the
-// choice of compile-time network spec from run-time settings (skip, gamma, beams).
+// choice of compile-time network spec from run-time settings (head, skip, gamma, beams).
 #pragma once
 
 #include <algorithm>
@@ -102,6 +102,35 @@ void with_spec(int beams, const std::string& skip, const std::string& gamma, F&&
   if (beams == 128) return with_beams(std::integral_constant<int, 128>{});
 #endif
   throw Failure("the data has " + std::to_string(beams) + " beams; this program is built for the authors' 126", 1);
+}
+
+// The heads the programs train and evaluate: the point head in every Table I configuration, and
+// the distributional heads (head.hpp) on the authors' N = 126 shape with skip add and gamma 2
+// (LaplaceSpec, MixtureSpec).
+inline constexpr const char* head_options_text = "point, laplace or mixture2";
+inline bool is_head_option(const std::string& h) { return h == "point" || h == "laplace" || h == "mixture2"; }
+
+// A weights file's "head" / "components" metadata as a --head value (point when absent).
+inline std::string head_option_of(const std::string& head, const std::string& components) {
+  if (head.empty() || head == "point") return "point";
+  if (head == "laplace") return "laplace";
+  if (head == "laplace_mixture" && components == "2") return "mixture2";
+  throw Failure("head '" + head + "'" + (components.empty() ? "" : " with " + components + " components") +
+                " is not one this program is built for (" + head_options_text + ")");
+}
+
+// with_spec, with the head: calls f(Spec{}) for the float spec of these settings.
+template <class F>
+void with_head_spec(int beams, const std::string& skip, const std::string& gamma, const std::string& head, F&& f) {
+  if (!is_head_option(head)) throw Failure(std::string("--head must be ") + head_options_text + ", not '" + head + "'", 2);
+  if (head == "point") return with_spec(beams, skip, gamma, f);
+  double g = 0;
+  if (skip != "add" || !io::detail::parse_ratio(gamma, g) || g != 2.0)
+    throw Failure("the " + head + " head is built for skip add and gamma 2 only, not skip " + skip + ", gamma " + gamma, 2);
+  if (beams != 126)
+    throw Failure("the data has " + std::to_string(beams) + " beams; the " + head + " head is built for the authors' 126", 1);
+  if (head == "laplace") f(LaplaceSpec{});
+  else f(MixtureSpec{});
 }
 
 template <class F>

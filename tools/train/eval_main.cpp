@@ -1,5 +1,8 @@
 // hallucinate-eval: the paper's test figure (RMSLE on scaled values, mean over batches of 32) of a
-// weights file on .npy pairs, beside the raw-laser baseline (predict y = x).
+// weights file on .npy pairs, beside the raw-laser baseline (predict y = x); for a distributional
+// head (of its median) with the NLL and the calibration of its ranges r_a, and for a pinball point
+// model with its pinball loss and the calibration of its one level (train/evaluate.hpp).
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -16,8 +19,16 @@ using cli::Failure;
 
 const char* usage =
     "usage: hallucinate-eval --weights FILE (--data DIR [--split NAME]... | --x F --y F) [--threads 2]\n"
+    "         [--calibration FILE.csv]\n"
     "--data DIR reads DIR/NAME_{x,y}.npy for each --split (default: test). One line per split:\n"
-    "  split NAME samples N rmsle R baseline_rmsle B\n";
+    "  split NAME samples N rmsle R baseline_rmsle B\n"
+    "a laplace/mixture model adds ' nll L' (R: its median's) and lines\n"
+    "  calibration NAME a A all F hidden F near_hidden F      (a in 0.01 0.05 0.1 0.5)\n"
+    "  calibration NAME beams all N hidden N near_hidden N\n"
+    "F: the fraction of beams whose truth is nearer than r_a (hidden: the laser reads > 0.2 m beyond the\n"
+    "truth; near_hidden: and the truth is within 1.5 m). A pinball model adds ' pinball P quantile Q' and\n"
+    "the calibration of its level Q. --calibration FILE.csv: every split's fractions for a = 0.01 .. 0.99\n"
+    "(a pinball model: its level; an rmsle model: a = nan), for tools/train/reliability.py.\n";
 
 std::string meta(const io::SafetensorsView& f, const char* key, const std::string& fallback) {
   char buf[256];
@@ -30,7 +41,7 @@ int run(int argc, char** argv) {
     std::fputs(usage, stdout);
     return 0;
   }
-  cli::Args a(argc, argv, {"--weights", "--data", "--x", "--y", "--threads"}, {}, {"--split"});
+  cli::Args a(argc, argv, {"--weights", "--data", "--x", "--y", "--threads", "--calibration"}, {}, {"--split"});
   const std::string weights = a.get("--weights");
   if (weights.empty()) throw Failure("--weights FILE is required", 2);
   std::vector<std::pair<std::string, std::pair<std::string, std::string>>> sets;
@@ -63,7 +74,31 @@ int run(int argc, char** argv) {
   } catch (...) {
     throw Failure(weights + ": metadata max_range is not a number");
   }
-  cli::with_spec(beams, meta(view, "skip", "add"), meta(view, "gamma", "2"), [&](auto spec) {
+  const std::string head = cli::head_option_of(meta(view, "head", ""), meta(view, "components", ""));
+  const bool pinball = meta(view, "loss", "") == "pinball";
+  double q = NAN;
+  if (pinball) {
+    char* end = nullptr;
+    const std::string text = meta(view, "quantile", "");
+    q = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(q > 0 && q < 1)) throw Failure(weights + ": metadata quantile '" + text + "' is not in (0, 1)");
+  }
+  const std::string csv_path = a.get("--calibration");
+  std::string csv = "split,a,all,hidden,near_hidden,beams_all,beams_hidden,beams_near_hidden\n";
+  auto csv_row = [&](const std::string& name, double level, const train::Calibration& c, std::size_t j) {
+    char b[256];
+    std::snprintf(b, sizeof b, "%s,%.2f,%.6f,%.6f,%.6f,%lld,%lld,%lld\n", name.c_str(), level, c.fraction(0, j), c.fraction(1, j),
+                  c.fraction(2, j), c.beams[0], c.beams[1], c.beams[2]);
+    csv += b;
+  };
+  auto print_level = [](const std::string& name, double level, const train::Calibration& c, std::size_t j) {
+    std::printf("calibration %s a %g all %.4f hidden %.4f near_hidden %.4f\n", name.c_str(), level, c.fraction(0, j),
+                c.fraction(1, j), c.fraction(2, j));
+  };
+  auto print_beams = [](const std::string& name, const train::Calibration& c) {
+    std::printf("calibration %s beams all %lld hidden %lld near_hidden %lld\n", name.c_str(), c.beams[0], c.beams[1], c.beams[2]);
+  };
+  cli::with_head_spec(beams, meta(view, "skip", "add"), meta(view, "gamma", "2"), head, [&](auto spec) {
     using S = decltype(spec);
     auto net = std::make_unique<Network<S>>();
     if (const Status s = io::load_safetensors(bytes.data(), bytes.size(), *net); !s) throw Failure(weights + ": " + s.message());
@@ -73,9 +108,35 @@ int run(int argc, char** argv) {
       if (d.beams != S::beams)
         throw Failure(files.first + " has " + std::to_string(d.beams) + " beams; the network takes " + std::to_string(S::beams));
       const train::Score sc = train::evaluate(*net, d, threads);
-      std::printf("split %s samples %d rmsle %.6f baseline_rmsle %.6f\n", name.c_str(), sc.samples, sc.rmsle, sc.baseline);
+      std::printf("split %s samples %d rmsle %.6f baseline_rmsle %.6f", name.c_str(), sc.samples, sc.rmsle, sc.baseline);
+      if constexpr (is_distribution_head<typename S::head>) {
+        const auto grid = train::calibration_grid();
+        const train::Calibration c = train::evaluate_belief(*net, d, grid, max_range, threads);
+        std::printf(" nll %.6f\n", c.mean_loss());
+        for (std::size_t j = 0; j < grid.size(); ++j) {
+          const int percent = static_cast<int>(std::lround(grid[j] * 100));
+          if (percent == 1 || percent == 5 || percent == 10 || percent == 50) print_level(name, grid[j], c, j);
+          csv_row(name, grid[j], c, j);
+        }
+        print_beams(name, c);
+      } else {
+        const train::Calibration c = train::evaluate_point(*net, d, pinball ? q : 0.5, max_range, threads);
+        if (pinball) {
+          std::printf(" pinball %.6f quantile %g\n", c.mean_loss(), q);
+          print_level(name, q, c, 0);
+          print_beams(name, c);
+        } else {
+          std::printf("\n");
+        }
+        csv_row(name, pinball ? q : NAN, c, 0);
+      }
     }
   });
+  if (!csv_path.empty()) {
+    std::FILE* f = std::fopen(csv_path.c_str(), "wb");
+    if (!f || std::fwrite(csv.data(), 1, csv.size(), f) != csv.size() || std::fclose(f) != 0)
+      throw Failure("cannot write '" + csv_path + "'");
+  }
   return 0;
 }
 }  // namespace

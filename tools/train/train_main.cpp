@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include <hallucinate/train/init.hpp>
 #include <hallucinate/train/trainer.hpp>
 
 #include "cli_common.hpp"
@@ -18,12 +19,17 @@ const char* usage =
     "         [--epochs 2000] [--batch 32] [--lr 0.001] [--skip add|none] [--gamma 2|1/2|1|4]\n"
     "         [--noise 0.02 (metres, 0 = none)] [--no-flip] [--seed 0] [--threads 2] [--patience 0]\n"
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
+    "         [--head point|laplace|mixture2] [--loss rmsle|nll|pinball] [--quantile Q (pinball's level)]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
     "allowed; y: ground truth in metres). With validation data OUT holds the best epoch by validation\n"
-    "RMSLE; --patience P stops after P epochs without improvement. --resume continues from the checkpoint.\n";
+    "RMSLE; --patience P stops after P epochs without improvement. --resume continues from the checkpoint.\n"
+    "--head laplace|mixture2: a per-beam belief (skip add, gamma 2), trained by nll (the default there); the\n"
+    "point head trains by rmsle (default) or by pinball at level Q (its output: a range the truth is nearer\n"
+    "than with probability Q). Then the best epoch is the best validation nll or pinball. --init from a point\n"
+    "model starts a laplace/mixture2 model from it.\n";
 
 struct Settings {
-  std::string train_x, train_y, val_x, val_y, out, checkpoint, init, data, skip, gamma;
+  std::string train_x, train_y, val_x, val_y, out, checkpoint, init, data, skip, gamma, head;
   int epochs = 2000, patience = 0;
   bool resume = false, quiet = false;
   double max_range = 30.0;
@@ -35,6 +41,10 @@ std::string fmt(double v, const char* f = "%.6f") {
   std::snprintf(b, sizeof b, f, v);
   return b;
 }
+
+std::string quantile_text(const Settings& st) { return fmt(st.options.loss.quantile, "%.17g"); }
+// The checkpoint's best validation figure (of the trained loss).
+std::string best_key(const Settings& st) { return std::string("best_val_") + train::loss_name(st.options.loss.kind); }
 
 train::Dataset<float> load(const std::string& x, const std::string& y, double max_range) {
   train::Dataset<float> d;
@@ -67,17 +77,49 @@ std::unique_ptr<FileBytes> open_safetensors(const std::string& path) {
   return f;
 }
 
+// --init: a file of this run's model (the same head), or, for a distributional head, a point model of
+// the same shape and gamma (train/init.hpp). What the file's metadata states must match the run.
+template <class S>
+void init_from_file(const Settings& st, train::Parameters<S>& p) {
+  auto f = open_safetensors(st.init);
+  const std::string head = cli::head_option_of(meta_or(f->view, "head", ""), meta_or(f->view, "components", ""));
+  auto check = [&](const char* key, const std::string& want) {
+    const std::string have = meta_or(f->view, key, want);
+    if (have != want) throw Failure(st.init + ": --init file has " + key + " " + have + ", this run " + want);
+  };
+  check("beams", std::to_string(S::beams));
+  check("skip", st.skip);
+  double g = 0, want = 0;
+  if (io::detail::parse_ratio(meta_or(f->view, "gamma", st.gamma), g) && io::detail::parse_ratio(st.gamma, want) && g != want)
+    throw Failure(st.init + ": --init file has gamma " + meta_or(f->view, "gamma", "") + ", this run " + st.gamma);
+  // The last layer's channels: 1 for a point model (convs.<last>.weight is [in, out, k]).
+  io::TensorInfo last;
+  const std::string key = std::string(torch_conv_name) + "." + std::to_string(S::layers - 1) + ".weight";
+  if (!f->view.find(key, last) || last.rank != 3) throw Failure(st.init + ": tensor '" + key + "' is missing or not 3-d");
+  const auto channels = static_cast<long long>(last.shape[1]);
+  if constexpr (is_distribution_head<typename S::head>) {
+    if (channels == 1 && head == "point") {
+      train::Parameters<train::point_spec_t<S>> point;
+      const Status s = train::read_state_dict(f->view, point);
+      if (!s) throw Failure(st.init + ": " + s.message());
+      train::init_from_point(point, p);
+      return;
+    }
+  }
+  if (channels != S::head_channels || head != st.head)
+    throw Failure(st.init + ": --init file is a " + head + " model (" + std::to_string(channels) + " output channels); a " +
+                  st.head + " model starts from a " + st.head + (st.head == "point" ? "" : " or a point") + " model");
+  const Status s = train::read_state_dict(f->view, p);
+  if (!s) throw Failure(st.init + ": " + s.message());
+}
+
 template <class S>
 int train_with(const Settings& st, const train::Dataset<float>& data, const train::Dataset<float>* val) {
   train::Parameters<S> p;
   train::init_like_pytorch(p, st.options.seed);
   int first_epoch = 1, best_epoch = 0, stale = 0;
   double best = INFINITY;
-  if (!st.init.empty()) {  // fine-tuning: start from a weights file (Adam starts fresh)
-    auto f = open_safetensors(st.init);
-    const Status s = train::read_state_dict(f->view, p);
-    if (!s) throw Failure(st.init + ": " + s.message());
-  }
+  if (!st.init.empty()) init_from_file<S>(st, p);  // fine-tuning: start from a weights file (Adam starts fresh)
   train::Trainer<S> trainer(p, st.options);
   if (st.resume) {
     auto f = open_safetensors(st.checkpoint);
@@ -89,7 +131,11 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
       throw Failure(st.checkpoint + ": " + s.message());
     adam.steps = std::stoll(meta_or(f->view, "adam_steps", "0"));
     first_epoch = std::stoi(meta_or(f->view, "epoch", "0")) + 1;
-    best = std::stod(meta_or(f->view, "best_val_rmsle", "inf"));
+    if (meta_or(f->view, "loss", "rmsle") != train::loss_name(st.options.loss.kind) ||
+        meta_or(f->view, "quantile", "") != (st.options.loss.kind == train::LossKind::pinball ? quantile_text(st) : ""))
+      throw Failure("checkpoint '" + st.checkpoint + "' was made with --loss " + meta_or(f->view, "loss", "rmsle") + " " +
+                    meta_or(f->view, "quantile", ""));
+    best = std::stod(meta_or(f->view, best_key(st).c_str(), "inf"));
     best_epoch = std::stoi(meta_or(f->view, "best_epoch", "0"));
     stale = std::stoi(meta_or(f->view, "stale_epochs", "0"));
     if (meta_or(f->view, "seed", "") != std::to_string(st.options.seed))
@@ -108,11 +154,15 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
   meta["lr"] = fmt(st.options.lr, "%g");
   meta["threads"] = std::to_string(st.options.threads);
   if (!st.init.empty()) meta["init"] = st.init;
+  if (st.options.loss.kind != train::LossKind::rmsle) meta["loss"] = train::loss_name(st.options.loss.kind);
+  if (st.options.loss.kind == train::LossKind::pinball) meta["quantile"] = quantile_text(st);
+  const bool by_rmsle = st.options.loss.kind == train::LossKind::rmsle;
 
-  auto write_out = [&](int epoch, double val) {
+  auto write_out = [&](int epoch, const train::Score& val) {
     train::Metadata m = meta;
     m["epochs"] = std::to_string(epoch);
-    if (val == val) m["val_rmsle"] = fmt(val);
+    if (val.rmsle == val.rmsle) m["val_rmsle"] = fmt(val.rmsle);
+    if (!by_rmsle && val.loss == val.loss) m[std::string("val_") + train::loss_name(st.options.loss.kind)] = fmt(val.loss);
     const Status s = train::write_file_atomic(st.out, train::state_dict_bytes(p, m));
     if (!s) throw Failure(s.message());
   };
@@ -123,32 +173,37 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
     const double loss = trainer.epoch(data, epoch);
     const double train_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!std::isfinite(loss)) throw Failure("training diverged at epoch " + std::to_string(epoch) + " (loss " + fmt(loss) + ")");
-    double v = NAN;
+    train::Score score{NAN, NAN, 0};
     bool improved = false;
     if (val) {
-      v = trainer.validate(*val, st.max_range).rmsle;
+      score = trainer.validate(*val, st.max_range);
+      const double v = score.loss;  // the RMSLE for an rmsle run
       improved = v < best;
       if (improved) {
         best = v;
         best_epoch = epoch;
         stale = 0;
-        write_out(epoch, v);
+        write_out(epoch, score);
       } else {
         ++stale;
       }
     } else {
-      write_out(epoch, NAN);
+      write_out(epoch, score);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!st.quiet) {
       std::printf("epoch %d/%d loss %.6f", epoch, st.epochs, loss);
-      if (val) std::printf(" val_rmsle %.6f%s", v, improved ? " *" : "");
+      if (!by_rmsle && trainer.epoch_rmsle() == trainer.epoch_rmsle()) std::printf(" rmsle %.6f", trainer.epoch_rmsle());
+      if (val && by_rmsle) std::printf(" val_rmsle %.6f%s", score.rmsle, improved ? " *" : "");
+      if (val && !by_rmsle)
+        std::printf(" val_%s %.6f val_rmsle %.6f%s", train::loss_name(st.options.loss.kind), score.loss, score.rmsle,
+                    improved ? " *" : "");
       std::printf(" time %.2fs (train %.2fs)\n", seconds, train_seconds);
       std::fflush(stdout);
     }
     train::Metadata cm = meta;
     cm["epoch"] = std::to_string(epoch);
-    cm["best_val_rmsle"] = fmt(best, "%.17g");
+    cm[best_key(st)] = fmt(best, "%.17g");
     cm["best_epoch"] = std::to_string(best_epoch);
     cm["stale_epochs"] = std::to_string(stale);
     const Status s = train::write_checkpoint(st.checkpoint, p, trainer.adam(), cm);
@@ -160,7 +215,9 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
     }
   }
   if (!st.quiet) {
-    if (val) std::printf("done: best val_rmsle %.6f at epoch %d; wrote %s\n", best, best_epoch, st.out.c_str());
+    if (val)
+      std::printf("done: best val_%s %.6f at epoch %d; wrote %s\n", train::loss_name(st.options.loss.kind), best, best_epoch,
+                  st.out.c_str());
     else std::printf("done: %d epochs; wrote %s\n", epoch - 1, st.out.c_str());
   }
   return 0;
@@ -173,7 +230,8 @@ int run(int argc, char** argv) {
   }
   cli::Args a(argc, argv,
               {"--data", "--train-x", "--train-y", "--val-x", "--val-y", "--out", "--epochs", "--batch", "--lr", "--skip",
-               "--gamma", "--noise", "--seed", "--threads", "--patience", "--checkpoint", "--init", "--max-range"},
+               "--gamma", "--noise", "--seed", "--threads", "--patience", "--checkpoint", "--init", "--max-range", "--head",
+               "--loss", "--quantile"},
               {"--no-flip", "--resume", "--quiet"});
   Settings st;
   st.data = a.get("--data");
@@ -207,6 +265,25 @@ int run(int argc, char** argv) {
   st.patience = static_cast<int>(a.integer("--patience", 0, 0, 1000000));
   st.skip = a.get("--skip", "add");
   st.gamma = a.get("--gamma", "2");
+  st.head = a.get("--head", "point");
+  if (!cli::is_head_option(st.head))
+    throw Failure(std::string("--head must be ") + cli::head_options_text + ", not '" + st.head + "'", 2);
+  const bool point = st.head == "point";
+  const std::string loss = a.get("--loss", point ? "rmsle" : "nll");
+  if (loss == "rmsle") st.options.loss.kind = train::LossKind::rmsle;
+  else if (loss == "nll") st.options.loss.kind = train::LossKind::nll;
+  else if (loss == "pinball") st.options.loss.kind = train::LossKind::pinball;
+  else throw Failure("--loss must be rmsle, nll or pinball, not '" + loss + "'", 2);
+  if (loss == "nll" && point) throw Failure("--loss nll needs a distributional head (--head laplace or mixture2)", 2);
+  if (loss != "nll" && !point) throw Failure("--loss " + loss + " is for the point head; a " + st.head + " head trains by nll", 2);
+  if (loss == "pinball") {
+    if (!a.has("--quantile")) throw Failure("--loss pinball needs --quantile Q (the level, in (0, 1))", 2);
+    st.options.loss.quantile = a.number("--quantile", 0.5);
+    if (!(st.options.loss.quantile > 0 && st.options.loss.quantile < 1))
+      throw Failure("--quantile must lie strictly between 0 and 1, not " + a.get("--quantile"), 2);
+  } else if (a.has("--quantile")) {
+    throw Failure("--quantile is the pinball loss's level: give it with --loss pinball", 2);
+  }
   st.max_range = a.number("--max-range", 30.0);
   if (!(st.max_range > 0)) throw Failure("--max-range must be positive", 2);
   st.options.batch = static_cast<int>(a.integer("--batch", 32, 1, 65536));
@@ -227,13 +304,15 @@ int run(int argc, char** argv) {
                     std::to_string(data.beams));
   }
   if (!st.quiet)
-    std::printf("training on %d pairs x %d beams%s; skip %s, gamma %s, noise %g m, flip %s, batch %d, %d threads, seed %llu\n",
+    std::printf("training on %d pairs x %d beams%s; %sskip %s, gamma %s, noise %g m, flip %s, batch %d, %d threads, seed %llu\n",
                 data.count, data.beams, val ? (", validating on " + std::to_string(val->count)).c_str() : "",
+                point && loss == "rmsle" ? "" : ("head " + st.head + ", loss " + loss + (loss == "pinball" ? " at " + fmt(st.options.loss.quantile, "%g") : "") + ", ").c_str(),
                 st.skip.c_str(), st.gamma.c_str(), st.options.augmentation.noise_metres,
                 st.options.augmentation.flip ? "yes" : "no", st.options.batch, st.options.threads,
                 static_cast<unsigned long long>(st.options.seed));
   int rc = 0;
-  cli::with_spec(data.beams, st.skip, st.gamma, [&](auto spec) { rc = train_with<decltype(spec)>(st, data, val.get()); });
+  cli::with_head_spec(data.beams, st.skip, st.gamma, st.head,
+                      [&](auto spec) { rc = train_with<decltype(spec)>(st, data, val.get()); });
   return rc;
 }
 }  // namespace

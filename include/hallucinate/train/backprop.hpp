@@ -98,7 +98,8 @@ class Backprop {
   }
 
   const std::vector<T>& gradient() const noexcept { return gradient_; }
-  // The last batch's RMSLE of the point output or of the belief's median (the loss itself for rmsle).
+  // The last batch's RMSLE of the point output or of a single Laplace's median (the loss itself for
+  // rmsle; NaN for a mixture).
   double rmsle() const noexcept { return rmsle_; }
   const Loss& loss() const noexcept { return objective_; }
 
@@ -341,7 +342,7 @@ class Backprop {
   }
 
   // The pinball and NLL losses (mean over the batch's beams), and beside them the RMSLE of the
-  // point output or of the belief's median, for the logs.
+  // point output or of a single Laplace's median, for the logs.
   void head_loss(Work& w, int t) {
     double* s = slot(t, 4 * L);
     double sum = 0.0, squared = 0.0;
@@ -354,9 +355,12 @@ class Backprop {
         T yhat;
         if constexpr (distribution) {
           sum += static_cast<double>(beam_nll<head_type>(h, y, T(1), static_cast<T*>(nullptr)));
-          Belief<T, head_type::components, 1> belief;
-          decode_belief<head_type, T, 1>(h, T(1), belief);
-          quantile(belief, T(0.5), &yhat);
+          // A single Laplace's median is its location; a mixture's takes a bisection per beam, which
+          // would add half to an epoch: its RMSLE is left to validation (the deployed median).
+          if constexpr (head_type::components > 1) continue;
+          T c = h[0] > T(0) ? h[0] : T(0);
+          c = c < T(1) ? c : T(1);
+          yhat = gamma_power<typename S::gamma>(c);
         } else {
           T c = h[0] > T(0) ? h[0] : T(0);
           c = c < T(1) ? c : T(1);
@@ -373,7 +377,7 @@ class Backprop {
     combine(4 * L, 2, total);
     const double n = static_cast<double>(batch_) * beams;
     loss_ = total[0] / n;
-    rmsle_ = std::sqrt(total[1] / n);
+    rmsle_ = distribution && head_type::components > 1 ? NAN : std::sqrt(total[1] / n);
   }
 
   // d loss / d h for every head channel of beam r (pinball, nll), before the BatchNorm backward.

@@ -26,6 +26,7 @@ struct TrainOptions {
   double lr = 1e-3;
   Augmentation augmentation;
   std::uint64_t seed = 0;
+  Loss loss;  // losses.hpp; automatic: the head's own (RMSLE for the point head)
 };
 
 // PyTorch's default initialisation (kaiming_uniform with a = sqrt(5), i.e. U(+-1/sqrt(fan_in)) for
@@ -56,7 +57,7 @@ class Trainer {
   using T = typename S::scalar;
   static_assert(std::is_same<T, float>::value, "the trainer program trains float networks");
 
-  Trainer(Parameters<S>& p, const TrainOptions& o) : p_(p), options_(o), pool_(o.threads), backprop_(p, pool_, o.batch) {
+  Trainer(Parameters<S>& p, const TrainOptions& o) : p_(p), options_(o), pool_(o.threads), backprop_(p, pool_, o.batch, 1e-5, o.loss) {
     adam_.lr = o.lr;
     adam_.resize(p.values.size());
   }
@@ -68,7 +69,7 @@ class Trainer {
   // One pass over the training pairs in the order of (seed, epoch); returns the mean batch loss.
   double epoch(const Dataset<T>& train, int epoch) {
     const std::vector<int> order = epoch_order(train.count, options_.seed, epoch);
-    double total = 0.0;
+    double total = 0.0, rmsle = 0.0;
     int batches = 0;
     for (int first = 0; first < train.count; first += options_.batch) {
       const int n = std::min(options_.batch, train.count - first);
@@ -81,10 +82,15 @@ class Trainer {
       total += backprop_.step_filled(fill, n, [&](int, std::size_t b, std::size_t e) {
         adam_.update(p_.values.data(), backprop_.gradient().data(), b, e);
       });
+      rmsle += backprop_.rmsle();
       ++batches;
     }
+    epoch_rmsle_ = rmsle / batches;
     return total / batches;
   }
+  // The last epoch's mean batch RMSLE of the point output or a single Laplace's median (train mode;
+  // NaN for a mixture, whose median the validation gives).
+  double epoch_rmsle() const noexcept { return epoch_rmsle_; }
 
   // The deployed network: these parameters written as a state_dict and read by the inference loader.
   Status deployed(Network<S>& net, double max_range) const {
@@ -92,12 +98,23 @@ class Trainer {
     return io::load_safetensors(bytes.data(), bytes.size(), net);
   }
 
+  // The validation figures; Score::loss is the trained loss's (by which the best epoch is chosen):
+  // the RMSLE itself, the NLL or the pinball loss, mean over the beams.
   Score validate(const Dataset<T>& val, double max_range) const {
     auto net = std::make_unique<Network<S>>();
     const Status s = deployed(*net, max_range);
     if (!s) return Score{NAN, NAN, 0};  // non-finite weights (a diverged run): reported as nan
-    return evaluate(*net, val, options_.threads);
+    Score score = evaluate(*net, val, options_.threads);
+    const Loss& loss = backprop_.loss();
+    if constexpr (is_distribution_head<typename S::head>) {
+      score.loss = evaluate_belief(*net, val, {}, max_range, options_.threads).mean_loss();
+    } else {
+      score.loss = loss.kind == LossKind::pinball ? evaluate_point(*net, val, loss.quantile, max_range, options_.threads).mean_loss()
+                                                  : score.rmsle;
+    }
+    return score;
   }
+  const Loss& loss() const noexcept { return backprop_.loss(); }
 
  private:
   Parameters<S>& p_;
@@ -105,6 +122,7 @@ class Trainer {
   WorkerPool pool_;
   Backprop<S> backprop_;
   Adam<T> adam_;
+  double epoch_rmsle_ = NAN;
 };
 
 // Checkpoint: the state_dict plus Adam's moments and step count, and the loop's position (metadata).
