@@ -58,6 +58,8 @@ if(HALLUCINATE_HAS_MARCH_NATIVE)
   hallucinate_test(head_parity_test_native core/head_parity_test.cpp)
   target_compile_options(head_parity_test_native PRIVATE -march=native)
 endif()
+# Their outputs in range for any last-layer values, risk levels and input bits.
+hallucinate_test(head_range_test core/head_range_test.cpp)
 hallucinate_test(loader_test core/loader_test.cpp)
 # The crc32 integrity checksum: zlib's CRC, the writers' files verify, flips are caught.
 hallucinate_test(checksum_test core/checksum_test.cpp)

@@ -1,0 +1,126 @@
+// A distributional head's outputs stay in range for any last-layer values and any risk level: the
+// belief (locations in [0, upper], scales at least min_scale, weights summing to 1), quantiles in
+// [0, upper], probabilities in [0, 1], the spread never NaN nor negative. And through the network
+// for any input bits. (head.hpp; the point head's contract is hostile_input_test's.)
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <hallucinate/hallucinate.hpp>
+
+#include "../support/files.hpp"
+
+using namespace hallucinate;
+
+namespace {
+
+constexpr float infinity = std::numeric_limits<float>::infinity();
+constexpr float not_a_number = std::numeric_limits<float>::quiet_NaN();
+
+// The contract on one belief and everything derived from it; counts the violations.
+template <class B>
+int violations(const B& b, float upper) {
+  constexpr int K = B::components, N = B::beams;
+  int bad = 0;
+  for (int i = 0; i < N; ++i) {
+    float total = 0;
+    for (int k = 0; k < K; ++k) {
+      const float mu = b.location[std::size_t(k)][std::size_t(i)], s = b.scale[std::size_t(k)][std::size_t(i)],
+                  w = b.weight[std::size_t(k)][std::size_t(i)];
+      bad += !(mu >= 0 && mu <= upper);
+      bad += !(s >= float(min_scale) * upper);  // +infinity only if the last layer overflowed
+      bad += !(w >= 0 && w <= 1);
+      total += w;
+    }
+    bad += !(std::fabs(total - 1) <= 1e-5f);
+  }
+  std::array<float, std::size_t(N)> out{};
+  for (const float a : {0.0f, 1e-9f, 0.01f, 0.05f, 0.5f, 0.9f, 1.0f, -1.0f, 2.0f, not_a_number, infinity, -infinity}) {
+    quantile(b, a, out.data());
+    for (const float v : out) bad += !(v >= 0 && v <= upper);
+  }
+  for (const float d : {0.0f, 0.05f * upper, upper, -1.0f, 1e30f, not_a_number, infinity, -infinity}) {
+    probability_within(b, d, out.data());
+    for (const float v : out) bad += !(v >= 0 && v <= 1);
+  }
+  spread(b, out.data());
+  for (const float v : out) bad += !(v >= 0);  // never NaN: NaN fails every comparison
+  return bad;
+}
+
+float from_bits(std::uint32_t u) {
+  float f;
+  std::memcpy(&f, &u, 4);
+  return f;
+}
+
+template <class H>
+void check_decoded_values() {
+  constexpr int N = 126, C = H::channels;
+  using B = Belief<float, H::components, N>;
+  auto b = std::make_unique<B>();
+  std::vector<float> raw(std::size_t(N) * C);
+  const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 100.0f, -100.0f, 3e38f, -3e38f, infinity, -infinity, not_a_number,
+                           std::numeric_limits<float>::denorm_min(), 1e-30f, 88.0f, -88.0f, 1e4f, -1e4f};
+  std::mt19937 gen(16);
+  for (int round = 0; round < 200; ++round) {
+    for (std::size_t i = 0; i < raw.size(); ++i)
+      raw[i] = round % 2 ? special[gen() % (sizeof special / sizeof special[0])] : from_bits(std::uint32_t(gen()));
+    for (const float unit : {1.0f, 30.0f}) {
+      decode_belief<H, float, N>(raw.data(), unit, *b);
+      CHECK(violations(*b, unit) == 0);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a Laplace head's belief and what is derived from it stay in range for any last-layer values") {
+  check_decoded_values<LaplaceHead<std::ratio<2>>>();
+  check_decoded_values<LaplaceHead<std::ratio<1, 2>>>();
+}
+
+TEST_CASE("a mixture head's belief and what is derived from it stay in range for any last-layer values") {
+  check_decoded_values<LaplaceMixtureHead<2, std::ratio<2>>>();
+  check_decoded_values<LaplaceMixtureHead<3, std::ratio<1>>>();
+}
+
+TEST_CASE("the range checks see a broken belief (the test can fail)") {
+  auto b = std::make_unique<Belief<float, 2, 126>>();
+  b->location[0].fill(0.5f);
+  b->location[1].fill(0.5f);
+  b->scale[0].fill(0.01f);
+  b->scale[1].fill(0.01f);
+  b->weight[0].fill(0.5f);
+  b->weight[1].fill(0.5f);
+  CHECK(violations(*b, 1.0f) == 0);
+  b->weight[1][7] = not_a_number;
+  CHECK(violations(*b, 1.0f) > 0);
+}
+
+TEST_CASE("through the network, any input bits give a median and risk ranges in range") {
+  using Net = Network<MixtureSpec>;
+  auto net = std::make_unique<Net>();
+  REQUIRE(io::load_safetensors_file(test::golden("head_mixture2_authors_add_g2.safetensors").c_str(), *net).ok());
+  auto ws = std::make_unique<Net::Workspace>();
+  auto b = std::make_unique<Net::Belief>();
+  std::mt19937 gen(17);
+  int bad = 0;
+  for (int round = 0; round < 50; ++round) {
+    Net::Scan in{}, out{};
+    for (float& v : in) v = from_bits(std::uint32_t(gen()));
+    net->hallucinate(in, out, *ws);
+    for (const float v : out) bad += !(v >= 0 && v <= net->max_range());
+    net->hallucinate_at_risk(in.data(), 0.05f, out.data(), *ws);
+    for (const float v : out) bad += !(v >= 0 && v <= net->max_range());
+    net->hallucinate_belief(in.data(), *b, *ws);
+    bad += violations(*b, net->max_range());
+  }
+  CHECK(bad == 0);
+}
