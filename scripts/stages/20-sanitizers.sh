@@ -37,10 +37,11 @@ cmake --build "$build" -j"$jobs"
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 lcov --quiet --zerocounters --directory "$build"
-# Valgrind (callgrind) cannot run an ASan binary; the instruction-count test runs in the main suite.
+# Valgrind (callgrind) cannot run an ASan binary; the instruction-count tests (point, laplace and
+# mixture heads) run in the main suite.
 # A failing test fails the stage, but only after the coverage report.
 tests_ok=1
-ctest --test-dir "$build" --output-on-failure -j"$jobs" -E '^infer_instruction_count_is_data_independent$' ||
+ctest --test-dir "$build" --output-on-failure -j"$jobs" -E '_instruction_count_is_data_independent$' ||
   tests_ok=0
 lcov --quiet --capture --directory "$build" --output-file "$build/all.info"
 lcov --quiet --extract "$build/all.info" "$root/include/hallucinate/*" --output-file "$build/include.info"
