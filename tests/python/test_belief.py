@@ -1,0 +1,81 @@
+"""A distributional model from Python (head.hpp): the risk level, the spread and P(within) are the
+CLI's bits, a lower risk never gives a farther range, and a point model refuses them with ValueError.
+The weights are the PyTorch golden of a mixture of 2 Laplace (python/make_head_goldens.py)."""
+import os
+import tempfile
+import unittest
+
+import numpy as np
+
+import hallucinate
+from support import cli_on_array, golden, needs_build, same_bits, save_npy, run_cli
+
+MIXTURE = "head_mixture2_authors_add_g2.safetensors"
+
+
+def scans(count, beams, seed):
+    rng = np.random.default_rng(seed)
+    return rng.uniform(0.3, 12.0, size=(count, beams)).astype(np.float32)
+
+
+@needs_build
+class Belief(unittest.TestCase):
+    def setUp(self):
+        self.weights = golden(MIXTURE)
+        if not os.path.exists(self.weights):
+            self.skipTest(f"{MIXTURE} not generated")
+        self.model = hallucinate.load(self.weights)
+
+    def test_the_model_says_its_head(self):
+        self.assertEqual(self.model.head, "laplace_mixture")
+        self.assertEqual(self.model.components, 2)
+        self.assertIn("mixture of 2", self.model.spec)
+
+    def test_risk_and_spread_are_the_cli_bit_for_bit(self):
+        x = scans(5, 541, 1)
+        for risk in (0.05, 0.3, 0.5):
+            with self.subTest(risk=risk):
+                h = hallucinate.Hallucinator.centred(self.model, 541, sanitising="authors_training", risk=risk)
+                fused, spread, _, _ = h.process_with_belief(x)
+                self.assertTrue(same_bits(fused, h.process(x)))
+                self.assertTrue(same_bits(fused, cli_on_array(x, "--weights", self.weights, "--risk", str(risk))))
+                with tempfile.TemporaryDirectory() as d:
+                    src, out, sp = (os.path.join(d, n) for n in ("in.npy", "out.npy", "spread.npy"))
+                    save_npy(src, x)
+                    status, _, err = run_cli("--weights", self.weights, "--risk", str(risk), "--spread", sp, "-o", out, src)
+                    self.assertEqual(status, 0, err)
+                    self.assertTrue(same_bits(spread, np.load(sp)))
+
+    def test_a_lower_risk_is_never_farther_and_within_is_a_probability(self):
+        x = scans(3, 541, 2)
+        previous = None
+        for risk in (0.01, 0.1, 0.5, 0.9):
+            h = hallucinate.Hallucinator.centred(self.model, 541, sanitising="authors_training", fusion="raw",
+                                                 risk=risk, within_distance=1.5)
+            out, spread, within, _ = h.process_with_belief(x)
+            self.assertTrue(np.all(spread >= 0))
+            self.assertTrue(np.all((within >= 0) & (within <= 1)))
+            if previous is not None:
+                self.assertTrue(np.all(previous <= out))
+                self.assertGreater(np.count_nonzero(previous < out), x.size // 2)
+            previous = out
+
+    def test_bad_risk_and_point_models_raise_value_error(self):
+        for risk in (0.0, 1.0, -1.0, float("nan")):
+            with self.subTest(risk=risk), self.assertRaisesRegex(ValueError, "risk"):
+                hallucinate.Hallucinator.centred(self.model, 541, risk=risk)
+        point = hallucinate.load(golden("authors_add_g2.safetensors"))
+        with self.assertRaisesRegex(ValueError, "distributional head"):
+            hallucinate.Hallucinator.centred(point, 541, risk=0.1)
+        with self.assertRaisesRegex(ValueError, "distributional head"):
+            hallucinate.Hallucinator.centred(point, 541).process_with_belief(scans(1, 541, 3))
+        with tempfile.TemporaryDirectory() as d:
+            src = os.path.join(d, "in.npy")
+            save_npy(src, scans(1, 541, 4))
+            status, _, err = run_cli("--weights", golden("authors_add_g2.safetensors"), "--risk", "0.1", src)
+        self.assertNotEqual(status, 0)
+        self.assertIn("needs a distributional head", err)
+
+
+if __name__ == "__main__":
+    unittest.main()
