@@ -163,17 +163,17 @@ struct Belief {
 template <class H, class T, int N>
 inline void decode_belief(const T* raw, T unit, Belief<T, H::components, N>& b) noexcept {
   static_assert(is_distribution_head<H>, "hallucinate: decode_belief needs a distributional head");
-  constexpr int K = H::components, C = H::channels;
+  constexpr std::size_t K = H::components, C = H::channels;
   b.upper = unit;
-  for (int i = 0; i < N; ++i) {
-    const T* v = raw + static_cast<std::ptrdiff_t>(i) * C;
+  for (std::size_t i = 0; i < std::size_t(N); ++i) {
+    const T* v = raw + i * C;
     T logits_max = T(0);
     if constexpr (K > 1) {
       logits_max = v[2 * K];
-      for (int k = 1; k < K; ++k) logits_max = detail::select(v[2 * K + k] > logits_max, v[2 * K + k], logits_max);
+      for (std::size_t k = 1; k < K; ++k) logits_max = detail::select(v[2 * K + k] > logits_max, v[2 * K + k], logits_max);
     }
     T total = T(0);
-    for (int k = 0; k < K; ++k) {
+    for (std::size_t k = 0; k < K; ++k) {
       T c = detail::select(v[k] > T(0), v[k], T(0));  // NaN -> 0, as the point head
       c = detail::select(c < T(1), c, T(1));
       b.location[k][i] = gamma_power<typename H::gamma>(c) * unit;
@@ -182,7 +182,7 @@ inline void decode_belief(const T* raw, T unit, Belief<T, H::components, N>& b) 
       b.weight[k][i] = e;
       total += e;
     }
-    for (int k = 0; k < K; ++k) b.weight[k][i] /= total;
+    for (std::size_t k = 0; k < K; ++k) b.weight[k][i] /= total;
   }
 }
 
@@ -215,12 +215,20 @@ inline T clamp_to(T v, T lo, T hi) noexcept {
 template <class T>
 inline constexpr int quantile_steps = std::numeric_limits<T>::digits;
 
+namespace detail {
+template <class T, int K, int N>
+inline T cumulative_at(const Belief<T, K, N>& b, std::size_t i, T r) noexcept {
+  T p = T(0);
+  for (std::size_t k = 0; k < std::size_t(K); ++k)
+    p += b.weight[k][i] * laplace_cdf(r, b.location[k][i], b.scale[k][i]);
+  return p;
+}
+}  // namespace detail
+
 // P(true range < r) on beam i.
 template <class T, int K, int N>
 inline T cumulative(const Belief<T, K, N>& b, int i, T r) noexcept {
-  T p = T(0);
-  for (int k = 0; k < K; ++k) p += b.weight[k][i] * detail::laplace_cdf(r, b.location[k][i], b.scale[k][i]);
-  return p;
+  return detail::cumulative_at(b, static_cast<std::size_t>(i), r);
 }
 
 // The range r_a per beam with P(true range < r_a) = a, clamped to [0, upper]: a = 0.5 is the median,
@@ -231,9 +239,9 @@ template <class T, int K, int N>
 inline void quantile(const Belief<T, K, N>& b, T a, T* out) noexcept {
   a = detail::clamp_to(a, T(1e-6), T(1) - T(1e-6));
   const T tail = detail::log_tail(a);
-  for (int i = 0; i < N; ++i) {
+  for (std::size_t i = 0; i < std::size_t(N); ++i) {
     T lo = detail::laplace_quantile(tail, b.location[0][i], b.scale[0][i]), hi = lo;
-    for (int k = 1; k < K; ++k) {
+    for (std::size_t k = 1; k < std::size_t(K); ++k) {
       const T q = detail::laplace_quantile(tail, b.location[k][i], b.scale[k][i]);
       lo = detail::select(q < lo, q, lo);
       hi = detail::select(q > hi, q, hi);
@@ -241,7 +249,7 @@ inline void quantile(const Belief<T, K, N>& b, T a, T* out) noexcept {
     if constexpr (K > 1) {
       for (int s = 0; s < quantile_steps<T>; ++s) {
         const T mid = T(0.5) * (lo + hi);
-        const bool below = cumulative(b, i, mid) < a;
+        const bool below = detail::cumulative_at(b, i, mid) < a;
         lo = detail::select(below, mid, lo);
         hi = detail::select(below, hi, mid);
       }
@@ -253,7 +261,7 @@ inline void quantile(const Belief<T, K, N>& b, T a, T* out) noexcept {
 // P(an obstacle lies nearer than d on beam i) = P(true range < d), for d in the belief's units.
 template <class T, int K, int N>
 inline void probability_within(const Belief<T, K, N>& b, T d, T* out) noexcept {
-  for (int i = 0; i < N; ++i) out[i] = detail::clamp_to(cumulative(b, i, d), T(0), T(1));
+  for (std::size_t i = 0; i < std::size_t(N); ++i) out[i] = detail::clamp_to(detail::cumulative_at(b, i, d), T(0), T(1));
 }
 
 // The belief's standard deviation per beam (a Laplace's is sqrt(2) scale; a mixture's includes how
@@ -262,11 +270,11 @@ inline void probability_within(const Belief<T, K, N>& b, T d, T* out) noexcept {
 // is small beside the location (a float's 1e-8 in 0.25 is 4e-5 of spread at the smallest scale).
 template <class T, int K, int N>
 inline void spread(const Belief<T, K, N>& b, T* out) noexcept {
-  for (int i = 0; i < N; ++i) {
+  for (std::size_t i = 0; i < std::size_t(N); ++i) {
     T mean = T(0);
-    for (int k = 0; k < K; ++k) mean += b.weight[k][i] * b.location[k][i];
+    for (std::size_t k = 0; k < std::size_t(K); ++k) mean += b.weight[k][i] * b.location[k][i];
     T var = T(0);
-    for (int k = 0; k < K; ++k) {
+    for (std::size_t k = 0; k < std::size_t(K); ++k) {
       const T s = b.scale[k][i], d = b.location[k][i] - mean;
       var += b.weight[k][i] * (T(2) * s * s + d * d);
     }

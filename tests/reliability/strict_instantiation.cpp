@@ -43,8 +43,30 @@ void use_ring() {
   cores.hallucinate(*net, a.data(), b.data(), *split);
 }
 
+// A distributional head's belief and what is derived from it.
+template <class S>
+void use_head() {
+  use_network<S>();
+  using Net = Network<S>;
+  using T = typename S::scalar;
+  auto net = std::make_unique<Net>();
+  auto ws = std::make_unique<typename Net::Workspace>();
+  auto belief = std::make_unique<typename Net::Belief>();
+  typename Net::Scan a{}, b{};
+  net->infer_belief(a.data(), *belief, *ws);
+  net->hallucinate_belief(a.data(), *belief, *ws);
+  net->hallucinate_at_risk(a.data(), T(0.05), b.data(), *ws);
+  quantile(*belief, T(0.1), b.data());
+  probability_within(*belief, T(0.5), b.data());
+  spread(*belief, b.data());
+}
+
 int main() {
   use_network<DefaultSpec>();
+  use_head<LaplaceSpec>();
+  use_head<MixtureSpec>();
+  use_head<PaperSpec<Skip::none, LaplaceMixtureHead<3, std::ratio<1, 2>>, double>>();
+  use_ring<Ring<MixtureSpec, 720>>();
   use_ring<DefaultRingSpec>();
   use_ring<Ring<AuthorsSpec<Skip::none, std::ratio<1, 2>, double>, 720>>();
   use_network<PaperSpec<>>();
