@@ -239,22 +239,33 @@ template <class T, int K, int N>
 inline void quantile(const Belief<T, K, N>& b, T a, T* out) noexcept {
   a = detail::clamp_to(a, T(1e-6), T(1) - T(1e-6));
   const T tail = detail::log_tail(a);
-  for (std::size_t i = 0; i < std::size_t(N); ++i) {
-    T lo = detail::laplace_quantile(tail, b.location[0][i], b.scale[0][i]), hi = lo;
-    for (std::size_t k = 1; k < std::size_t(K); ++k) {
-      const T q = detail::laplace_quantile(tail, b.location[k][i], b.scale[k][i]);
-      lo = detail::select(q < lo, q, lo);
-      hi = detail::select(q > hi, q, hi);
+  // Beams in blocks, each bisection step over a whole block: the beams' steps are independent, so the
+  // processor overlaps them instead of waiting on one beam's chain of steps. Each beam's operations
+  // are the same as one beam alone.
+  constexpr std::size_t block = 16;
+  for (std::size_t first = 0; first < std::size_t(N); first += block) {
+    const std::size_t n = std::size_t(N) - first < block ? std::size_t(N) - first : block;
+    T lo[block], hi[block];
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t i = first + j;
+      lo[j] = hi[j] = detail::laplace_quantile(tail, b.location[0][i], b.scale[0][i]);
+      for (std::size_t k = 1; k < std::size_t(K); ++k) {
+        const T q = detail::laplace_quantile(tail, b.location[k][i], b.scale[k][i]);
+        lo[j] = detail::select(q < lo[j], q, lo[j]);
+        hi[j] = detail::select(q > hi[j], q, hi[j]);
+      }
     }
     if constexpr (K > 1) {
       for (int s = 0; s < quantile_steps<T>; ++s) {
-        const T mid = T(0.5) * (lo + hi);
-        const bool below = detail::cumulative_at(b, i, mid) < a;
-        lo = detail::select(below, mid, lo);
-        hi = detail::select(below, hi, mid);
+        for (std::size_t j = 0; j < n; ++j) {
+          const T mid = T(0.5) * (lo[j] + hi[j]);
+          const bool below = detail::cumulative_at(b, first + j, mid) < a;
+          lo[j] = detail::select(below, mid, lo[j]);
+          hi[j] = detail::select(below, hi[j], mid);
+        }
       }
     }
-    out[i] = detail::clamp_to(T(0.5) * (lo + hi), T(0), b.upper);
+    for (std::size_t j = 0; j < n; ++j) out[first + j] = detail::clamp_to(T(0.5) * (lo[j] + hi[j]), T(0), b.upper);
   }
 }
 
