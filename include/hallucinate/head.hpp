@@ -117,9 +117,6 @@ template <class T>
 inline T exp_nonpositive(T x) noexcept {
   return std::exp(select(x > exp_floor<T>, x, exp_floor<T>));  // NaN -> the floor
 }
-// log1p(e) for e in [0, 1]: 2 atanh(t), t = e / (2 + e) <= 1/3, by its series 2t + 2t t^2 (1/3 + t^2/5
-// + ...) in a fixed number of terms (truncated below 1e-9 relative for float, 2e-18 for double). Float
-// runs it in double: within 0.52 ulp of log1p (double: 2 ulp).
 // 1/(2k+1) + t2 (1/(2k+3) + t2 (... 1/(2 Terms + 1))), the coefficients folded at compile time.
 template <int k, int Terms>
 inline double atanh_tail(double t2) noexcept {
@@ -129,6 +126,9 @@ inline double atanh_tail(double t2) noexcept {
     return 1.0 / (2 * k + 1) + t2 * atanh_tail<k + 1, Terms>(t2);
   }
 }
+// log1p(e) for e in [0, 1]: 2 atanh(t), t = e / (2 + e) <= 1/3, by its series 2t + 2t t^2 (1/3 + t^2/5
+// + ...) in a fixed number of terms (truncated below 1e-9 relative for float, 2e-18 for double). Float
+// runs it in double: within 0.52 ulp of log1p (double: 2 ulp).
 template <int Terms>
 inline double log1p_series(double e) noexcept {
   const double t = e / (2.0 + e), t2 = t * t;

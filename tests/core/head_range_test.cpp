@@ -4,6 +4,7 @@
 // for any input bits. (head.hpp; the point head's contract is hostile_input_test's.)
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -123,4 +124,25 @@ TEST_CASE("through the network, any input bits give a median and risk ranges in 
     bad += violations(*b, net->max_range());
   }
   CHECK(bad == 0);
+}
+
+TEST_CASE("the scale's fixed-step log1p is within 1 ulp of log1p on [0, 1] (float; 3 ulp in double)") {
+  double worst = 0, worst_double = 0;
+  for (std::uint32_t bits = 0; bits <= 0x3f800000u; bits += 97) {  // every 97th float in [0, 1]
+    const float e = from_bits(bits);
+    const double exact = std::log1p(static_cast<double>(e));
+    const float ulp = std::nextafter(static_cast<float>(exact), 2.0f) - static_cast<float>(exact);
+    if (ulp > 0) worst = std::max(worst, std::fabs(detail::log1p_unit(e) - exact) / ulp);
+  }
+  for (int i = 0; i <= 100000; ++i) {
+    const double e = std::pow(2.0, -60.0 * i / 100000.0);
+    const long double exact = std::log1p(static_cast<long double>(e));
+    const double ulp = std::nextafter(static_cast<double>(exact), 2.0) - static_cast<double>(exact);
+    worst_double = std::max(worst_double, static_cast<double>(std::fabs(detail::log1p_unit(e) - exact) / ulp));
+  }
+  MESSAGE("log1p_unit: " << worst << " ulp (float), " << worst_double << " ulp (double)");
+  CHECK(worst <= 1.0);
+  CHECK(worst_double <= 3.0);
+  CHECK(detail::log1p_unit(0.0f) == 0.0f);
+  CHECK(detail::log1p_unit(1.0f) == static_cast<float>(std::log(2.0)));
 }
