@@ -60,3 +60,7 @@ if(TARGET hallucinate-eval)
     COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/weights_check.py
             ${PROJECT_SOURCE_DIR}/weights/default.safetensors $<TARGET_FILE:hallucinate-eval> ${CMAKE_CURRENT_BINARY_DIR}/train_weights)
 endif()
+
+# The distributional heads trained in C++: NLL lowers the loss and calibrates; --init from a point
+# model; the calibration count.
+hallucinate_test(train_head_training_test train/head_training_test.cpp)
