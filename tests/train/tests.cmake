@@ -52,6 +52,16 @@ if(TARGET hallucinate-train AND TARGET hallucinate-eval)
             --work ${CMAKE_CURRENT_BINARY_DIR}/train_cli)
 endif()
 
+# The heads and losses on the command line: bad --head/--loss/--quantile and incompatible --init files
+# refused with one line; --init from a point model; eval's NLL, calibration lines and CSV; the
+# reliability diagram (tools/train/reliability.py).
+if(TARGET hallucinate-train AND TARGET hallucinate-eval)
+  add_test(NAME train_head_cli_test
+    COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/head_cli_check.py
+            --train $<TARGET_FILE:hallucinate-train> --eval $<TARGET_FILE:hallucinate-eval>
+            --work ${CMAKE_CURRENT_BINARY_DIR}/train_head_cli)
+endif()
+
 # The shipped model (weights/default.safetensors, committed): C++ loader, PyTorch loader, agreement.
 hallucinate_test(train_weights_test train/weights_test.cpp)
 target_compile_definitions(train_weights_test PRIVATE HALLUCINATE_WEIGHTS_FILE="${PROJECT_SOURCE_DIR}/weights/default.safetensors")

@@ -1,0 +1,140 @@
+#!/usr/bin/python3
+"""hallucinate-train / hallucinate-eval with the heads and losses beyond the paper's (tiny synthetic
+data). Fails (non-zero exit, a line per failure) when: a bad --head, --loss or --quantile, a loss the
+head cannot use, or an --init file of another model is not refused with one error line, its exit
+status and no output file; a mixture fine-tuned from a point model does not state its head and loss;
+hallucinate-eval does not print the NLL and calibration lines, or its --calibration CSV lacks the
+grid; a pinball model's evaluation does not give its level's calibration; tools/train/reliability.py
+does not draw the diagram."""
+import argparse
+import csv
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
+sys.path.insert(0, HERE)
+from cli_check import scans  # noqa: E402
+from hallucinate_ref import load_file  # noqa: E402
+
+RELIABILITY = os.path.join(HERE, "..", "..", "tools", "train", "reliability.py")
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def run(args, expect=0):
+    p = subprocess.run(args, capture_output=True, text=True)
+    check(p.returncode == expect, f"{' '.join(map(str, args))}: exit {p.returncode}, expected {expect}; stderr: {p.stderr.strip()}")
+    return p
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--train", required=True)
+    ap.add_argument("--eval", required=True)
+    ap.add_argument("--work", required=True)
+    a = ap.parse_args()
+    shutil.rmtree(a.work, ignore_errors=True)
+    data = os.path.join(a.work, "data")
+    os.makedirs(data)
+    rng = np.random.default_rng(5)
+    for split, n in (("train", 96), ("val", 64), ("test", 64)):
+        x, y = scans(rng, n)
+        np.save(os.path.join(data, f"{split}_x.npy"), x)
+        np.save(os.path.join(data, f"{split}_y.npy"), y)
+    out = lambda name: os.path.join(a.work, name)  # noqa: E731
+    common = [a.train, "--data", data, "--seed", "1", "--quiet", "--epochs", "1"]
+
+    # Models to start from and to evaluate.
+    run(common + ["--out", out("point.safetensors")])
+    run(common + ["--skip", "none", "--out", out("point_none.safetensors")])
+    run(common + ["--head", "laplace", "--out", out("laplace.safetensors")])
+    run(common + ["--head", "mixture2", "--init", out("point.safetensors"), "--out", out("mixture.safetensors")])
+    run(common + ["--loss", "pinball", "--quantile", "0.1", "--out", out("pinball.safetensors")])
+
+    # 1. The fine-tuned mixture states its head, its loss and where it started.
+    _, meta = load_file(out("mixture.safetensors"))
+    for key, want in (("head", "laplace_mixture"), ("components", "2"), ("loss", "nll"), ("init", out("point.safetensors"))):
+        check(meta.get(key) == want, f"mixture metadata {key} = {meta.get(key)!r}, expected {want!r}")
+    check("val_nll" in meta and "val_rmsle" in meta, f"mixture metadata lacks val_nll / val_rmsle: {sorted(meta)}")
+    _, pmeta = load_file(out("pinball.safetensors"))
+    check(pmeta.get("loss") == "pinball" and float(pmeta.get("quantile", "nan")) == 0.1, f"pinball metadata {pmeta}")
+    _, point_meta = load_file(out("point.safetensors"))
+    check("loss" not in point_meta and "head" not in point_meta, "an rmsle point model's metadata gained head or loss keys")
+
+    # 2. Evaluation of a distributional model: the split line with nll, four levels and the beam
+    # counts; the CSV's grid; the diagram.
+    p = run([a.eval, "--weights", out("mixture.safetensors"), "--data", data, "--split", "test", "--calibration",
+             out("mixture.csv")])
+    lines = p.stdout.strip().splitlines()
+    check(len(lines) == 6 and lines[0].startswith("split test samples 64 ") and " nll " in lines[0], f"eval output {p.stdout!r}")
+    levels = [ln.split()[3] for ln in lines[1:5]] if len(lines) == 6 else []
+    check(levels == ["0.01", "0.05", "0.1", "0.5"], f"calibration levels printed: {levels}")
+    check(len(lines) == 6 and lines[5] == f"calibration test beams all {64 * 126} hidden " + lines[5].split()[6] +
+          " near_hidden " + lines[5].split()[8], f"beam count line {lines[-1] if lines else ''!r}")
+    with open(out("mixture.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    check(len(rows) == 99 and [float(r["a"]) for r in rows] == [j / 100 for j in range(1, 100)], "CSV grid is not 0.01 .. 0.99")
+    fractions = [float(r["all"]) for r in rows]
+    check(all(0 <= v <= 1 for v in fractions) and fractions == sorted(fractions), "CSV fractions are not non-decreasing in a")
+    if len(lines) == 6:
+        printed = float(lines[2].split()[5])
+        check(abs(printed - fractions[4]) <= 1e-4, f"printed fraction at 0.05 {printed} vs CSV {fractions[4]}")
+    p = run(["/usr/bin/python3", RELIABILITY, "--split", "test", "--out", out("diagram.svg"), out("mixture.csv")])
+    check(os.path.exists(out("diagram.svg")) and "<svg" in open(out("diagram.svg")).read(), "no reliability SVG")
+
+    # 3. A pinball model: its pinball loss and the calibration of its level.
+    p = run([a.eval, "--weights", out("pinball.safetensors"), "--data", data, "--split", "test", "--calibration",
+             out("pinball.csv")])
+    lines = p.stdout.strip().splitlines()
+    check(len(lines) == 3 and " pinball " in lines[0] and lines[1].startswith("calibration test a 0.1 all "),
+          f"pinball eval output {p.stdout!r}")
+    with open(out("pinball.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    check(len(rows) == 1 and float(rows[0]["a"]) == 0.1, f"pinball CSV {rows}")
+    # An rmsle point model: the paper's one line, unchanged.
+    p = run([a.eval, "--weights", out("point.safetensors"), "--data", data, "--split", "test"])
+    check(len(p.stdout.strip().splitlines()) == 1, f"point eval output {p.stdout!r}")
+
+    # 4. Bad settings and incompatible --init files: one error line, the exit status, no file.
+    cases = [
+        (["--head", "gaussian"], 2, "--head must be"),
+        (["--loss", "mse"], 2, "--loss must be"),
+        (["--loss", "nll"], 2, "distributional head"),
+        (["--head", "laplace", "--loss", "rmsle"], 2, "trains by nll"),
+        (["--head", "mixture2", "--loss", "pinball", "--quantile", "0.1"], 2, "trains by nll"),
+        (["--loss", "pinball"], 2, "needs --quantile"),
+        (["--loss", "pinball", "--quantile", "1.5"], 2, "strictly between 0 and 1"),
+        (["--loss", "pinball", "--quantile", "0"], 2, "strictly between 0 and 1"),
+        (["--loss", "pinball", "--quantile", "x"], 2, "not a number"),
+        (["--quantile", "0.1"], 2, "with --loss pinball"),
+        (["--head", "laplace", "--skip", "none"], 2, "skip add and gamma 2 only"),
+        (["--head", "laplace", "--gamma", "1/2"], 2, "skip add and gamma 2 only"),
+        (["--head", "laplace", "--init", out("point_none.safetensors")], 1, "skip none, this run add"),
+        (["--head", "mixture2", "--init", out("laplace.safetensors")], 1, "is a laplace model"),
+        (["--init", out("mixture.safetensors")], 1, "is a mixture2 model"),
+        (["--head", "laplace", "--init", os.path.join(data, "train_x.npy")], 1, "train_x.npy"),
+    ]
+    for i, (extra, code, words) in enumerate(cases):
+        name = out(f"bad{i}.safetensors")
+        p = run([a.train, "--data", data, "--quiet", "--epochs", "1", "--out", name] + extra, expect=code)
+        check(p.stderr.count("\n") == 1 and "error:" in p.stderr and words in p.stderr,
+              f"{extra}: stderr not one error line with '{words}': {p.stderr!r}")
+        check(not os.path.exists(name) and not os.path.exists(name + ".tmp"), f"{extra}: output file left behind")
+    if failures:
+        print(f"{len(failures)} failure(s)")
+        sys.exit(1)
+    print("heads and losses: hallucinate-train / hallucinate-eval checks passed")
+
+
+if __name__ == "__main__":
+    main()
