@@ -60,6 +60,30 @@ class Belief(unittest.TestCase):
                 self.assertGreater(np.count_nonzero(previous < out), x.size // 2)
             previous = out
 
+    def test_a_files_default_risk_is_used_unless_a_risk_is_given(self):
+        from hallucinate_ref import load_file, save_file
+        tensors, meta = load_file(self.weights)
+        x = scans(2, 541, 5)
+        with tempfile.TemporaryDirectory() as d:
+            chosen = os.path.join(d, "chosen.safetensors")
+            save_file(tensors, chosen, metadata={**meta, "default_risk": "0.2"})
+            self.assertTrue(same_bits(cli_on_array(x, "--weights", chosen),
+                                      cli_on_array(x, "--weights", self.weights, "--risk", "0.2")))
+            self.assertTrue(same_bits(cli_on_array(x, "--weights", chosen, "--risk", "0.5"),
+                                      cli_on_array(x, "--weights", self.weights)))
+            model = hallucinate.load(chosen)
+            self.assertAlmostEqual(model.default_risk, 0.2, places=6)
+            h = hallucinate.Hallucinator.centred(model, 541, sanitising="authors_training")
+            self.assertTrue(same_bits(h.process(x), cli_on_array(x, "--weights", chosen)))
+            for bad in ("0", "1.5", "often"):
+                broken = os.path.join(d, "broken.safetensors")
+                save_file(tensors, broken, metadata={**meta, "default_risk": bad})
+                src = os.path.join(d, "in.npy")
+                save_npy(src, x)
+                status, _, err = run_cli("--weights", broken, src)
+                self.assertNotEqual(status, 0)
+                self.assertIn("default_risk", err)
+
     def test_bad_risk_and_point_models_raise_value_error(self):
         for risk in (0.0, 1.0, -1.0, float("nan")):
             with self.subTest(risk=risk), self.assertRaisesRegex(ValueError, "risk"):

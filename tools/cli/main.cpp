@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
   if (!distribution && (o.risk || !o.spread.empty()))
     return fail(std::string(o.risk ? "--risk" : "--spread") + " needs a distributional head; '" + weights +
                 "' is a point model (" + describe(model->shape()) + ")");
-  if (o.risk) options.risk = static_cast<float>(*o.risk);
+  if (distribution) options.risk = o.risk ? static_cast<float>(*o.risk) : model->default_risk();
   if (const Status s = model->configure(geometry, options); !s)
     return fail(name + ": " + s.message());
 

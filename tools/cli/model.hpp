@@ -38,6 +38,14 @@ class Model {
   // process(), one per input beam of laser 0; nullptr for a point head.
   virtual const float* spread() const { return nullptr; }
   virtual const float* probability_within() const { return nullptr; }
+
+  // A distributional model's risk level when the caller names none: the weights file's metadata
+  // "default_risk" (the level its model card chose on the navigation benchmark), else 0.5, the median.
+  float default_risk() const { return default_risk_; }
+  void set_default_risk(float a) { default_risk_ = a; }
+
+ private:
+  float default_risk_ = 0.5f;
 };
 
 // "126 beams, skip add, gamma 1/2": for messages.

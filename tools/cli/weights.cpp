@@ -142,6 +142,16 @@ std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& fla
       return nullptr;
     }
   }
+  float default_risk = 0.5f;
+  if (auto r = meta("default_risk")) {
+    double a = 0;
+    if (shape.head == HeadKind::point || !io::detail::parse_number(*r, a) || !(a >= 0.001 && a <= 0.999)) {
+      error = "weights '" + path + "': metadata default_risk = '" + *r +
+              "'; a distributional head's probability in [0.001, 0.999] expected";
+      return nullptr;
+    }
+    default_risk = static_cast<float>(a);
+  }
   std::unique_ptr<Model> model = make_model(shape, error);
   if (!model) {
     error = "weights '" + path + "': " + error;
@@ -151,6 +161,7 @@ std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& fla
     error = "weights '" + path + "' do not fit a network of " + describe(shape) + ": " + s.message();
     return nullptr;
   }
+  model->set_default_risk(default_risk);
   return model;
 }
 

@@ -29,7 +29,8 @@ const char* usage =
     "                            [--real-logs DIR] [--csv FILE]\n"
     "Rows: the raw laser, the ground truth, the shipped model and the paper's configuration\n"
     "(weights/paper_config0.safetensors), then every --weights FILE (named NAME or by the file); a\n"
-    "distributional model gives one row per --risk level a (it fuses r_a; default the median).\n"
+    "distributional model gives one row per --risk level a (it fuses r_a; default: the file's default_risk,\n"
+    "else the median).\n"
     "--per-family N draws N scenarios of every family and style (default: 40 / 64 seen blocked / free,\n"
     "30 / 50 held out). --markdown FILE also writes the tables there; --scenarios DIR writes the scenarios\n"
     "(scans, robot poses, goals, true footprints) into DIR; --draw DIR draws the first scenario of every\n"
@@ -172,7 +173,7 @@ std::string real_log_table(std::vector<Row>& rows, const std::string& dir) {
       if (r.kind != Row::Kind::model) continue;
       PullTally t;
       std::string error;
-      if (!pull_in(*r.model, path, t, error)) throw std::runtime_error(error);
+      if (!pull_in(*r.model, path, t, error, r.risk)) throw std::runtime_error(error);
       o << "| " << log.name << " | " << r.name << " | " << t.scans << " |";
       for (std::size_t b = 0; b + 1 < pull_band_edges.size(); ++b) {
         o << " ";
@@ -201,6 +202,7 @@ void draw(const std::string& dir, std::vector<Row>& rows, const std::vector<Case
     if (model) {
       scan::Options options;
       options.sanitising = scan::Sanitising::authors_training();
+      options.risk = model->risk;
       if (const Status s = model->model->configure(geometry_of(cases.front().scans[g].laser), options); !s)
         throw std::runtime_error(s.message());
     }
@@ -349,11 +351,12 @@ int run(int argc, char** argv) {
     all.insert(all.begin(), {"shipped model", cli::default_weights_path(argv[0]), {}});
   }
   for (const Weights& w : all) {
-    const std::vector<float> risks = w.risks.empty() ? std::vector<float>{0.5f} : w.risks;
-    for (const float risk : risks) {
+    const std::vector<float> risks = w.risks.empty() ? std::vector<float>{-1.0f} : w.risks;  // -1: the file's default
+    for (float risk : risks) {
       std::string error;
       auto model = cli::load_model(w.file, {}, error);
       if (!model) throw std::runtime_error(error);
+      if (risk < 0.0f) risk = model->shape().head == HeadKind::point ? 0.5f : model->default_risk();
       if (!w.risks.empty() && model->shape().head == HeadKind::point)
         throw std::runtime_error("--risk needs a distributional head; '" + w.file + "' is a point model");
       char suffix[32];

@@ -19,6 +19,7 @@ struct Weights {
   std::vector<unsigned char> bytes;
   cli::ModelShape shape;
   double max_range = 0;
+  float default_risk = 0.5f;  // the file's metadata default_risk (distributional heads)
 };
 
 // What a scan front end's instances are configured with.

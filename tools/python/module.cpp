@@ -143,6 +143,7 @@ Model load(py::object path_like, py::object beams, py::object skip, py::object g
   if (!m) throw py::value_error(error);
   w->shape = m->shape();
   w->max_range = m->max_range();
+  w->default_risk = m->default_risk();
   return Model(std::make_shared<Instances>(w, std::move(m), std::nullopt));
 }
 
@@ -174,7 +175,7 @@ class Hallucinator {
                float range_max, py::object angle_max, const std::string& sanitising, py::object no_return_at,
                float sentinel_tolerance, const std::string& nan, const std::string& below_range_min,
                const std::string& fusion, const std::string& invalid_beams, int overlap, bool align_windows,
-               bool ring, double ring_start, const std::string& unseen, float horizon, float risk,
+               bool ring, double ring_start, const std::string& unseen, float horizon, py::object risk_or_none,
                float within_distance)
       : model_(model) {
     Setup setup;
@@ -206,6 +207,7 @@ class Hallucinator {
     o.ring_start = ring_start;
     o.unseen = choose<Reading>("unseen", unseen, {{"no_return", Reading::no_return}, {"too_close", Reading::too_close}});
     o.horizon = horizon;
+    const float risk = risk_or_none.is_none() ? model.weights().default_risk : number(risk_or_none);
     o.risk = risk;
     o.within_distance = within_distance;
     if (model.weights().shape.head == HeadKind::point && (risk != 0.5f || within_distance != 0.0f))
@@ -309,6 +311,9 @@ PYBIND11_MODULE(_core, m) {
                              "'point' (one range per beam), 'laplace' or 'laplace_mixture' (a belief per beam)")
       .def_property_readonly("components", [](const Model& x) { return x.weights().shape.components; },
                              "the belief's Laplace components per beam (1 for point and laplace)")
+      .def_property_readonly("default_risk", [](const Model& x) { return x.weights().default_risk; },
+                             "the risk level a Hallucinator uses when given none: the file's metadata\n"
+                             "default_risk (chosen on the navigation benchmark), else 0.5 (the median)")
       .def("infer", [](Model& x, py::handle scaled, py::handle out) { return x.run(scaled, out, false, "scaled"); },
            py::arg("scaled"), py::arg("out") = py::none(),
            "The network's own interface: float32 [N] or [scans, N] of range / max_range in [0, 1], the same\n"
@@ -337,14 +342,14 @@ PYBIND11_MODULE(_core, m) {
                            "the same angles. Raises ValueError for a geometry or option it cannot serve.")
       .def(py::init<const Model&, float, float, int, float, float, py::object, const std::string&, py::object, float,
                     const std::string&, const std::string&, const std::string&, const std::string&, int, bool, bool,
-                    double, const std::string&, float, float, float>(),
+                    double, const std::string&, float, py::object, float>(),
            py::arg("model"), py::kw_only(), py::arg("angle_min"), py::arg("angle_increment"), py::arg("count"),
            py::arg("range_min"), py::arg("range_max"), py::arg("angle_max") = py::none(),
            py::arg("sanitising") = "rep117", py::arg("no_return_at") = py::none(),
            py::arg("sentinel_tolerance") = 5e-4f, py::arg("nan") = "no_return", py::arg("below_range_min") = "too_close",
            py::arg("fusion") = "conservative", py::arg("invalid_beams") = "keep_input", py::arg("overlap") = -1,
            py::arg("align_windows") = true, py::arg("ring") = false, py::arg("ring_start") = -M_PI,
-           py::arg("unseen") = "no_return", py::arg("horizon") = 0.0f, py::arg("risk") = 0.5f,
+           py::arg("unseen") = "no_return", py::arg("horizon") = 0.0f, py::arg("risk") = py::none(),
            py::arg("within_distance") = 0.0f)
       .def_property_readonly("count", &Hallucinator::count, "beams per scan, in and out")
       .def_property_readonly("model", &Hallucinator::model)

@@ -6,7 +6,8 @@
 // costmap mistakes it for a scan it should mark; the driver's intensities stay in scan_hallucinated.
 // Parameters (private): ~weights (default: the shipped model), ~mode (fused | raw), ~overlap (beams
 // shared by neighbouring windows, -1: half a window), ~risk (distributional models: the level a of the
-// fused range r_a, P(obstacle nearer than r_a) = a; default 0.5, the median), ~beams / ~skip / ~gamma
+// fused range r_a, P(obstacle nearer than r_a) = a; default: the weights file's default_risk, else
+// 0.5, the median), ~beams / ~skip / ~gamma
 // (for a weights file without metadata).
 #include <memory>
 #include <string>
@@ -103,11 +104,11 @@ int main(int argc, char** argv) {
               hallucinate::cli::describe(model->shape()).c_str());
     return 2;
   }
-  if (!(risk >= 0.001 && risk <= 0.999)) {
+  if (risk_given && !(risk >= 0.001 && risk <= 0.999)) {
     ROS_FATAL("hallucinate: ~risk %g: a probability in [0.001, 0.999] (0.5: the median)", risk);
     return 2;
   }
-  options.risk = static_cast<float>(risk);
+  options.risk = risk_given ? static_cast<float>(risk) : model->default_risk();
   ROS_INFO("hallucinate: %s, %s mode, weights %s", hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(),
            weights.c_str());
   Node node(nh, private_nh, std::move(model), options);
