@@ -298,5 +298,10 @@ using DefaultSpec = AuthorsSpec<>;
 // The same encoder and decoder with a per-beam belief (head.hpp).
 using LaplaceSpec = AuthorsSpec<Skip::add, LaplaceHead<std::ratio<2>>>;
 using MixtureSpec = AuthorsSpec<Skip::add, LaplaceMixtureHead<2, std::ratio<2>>>;
+// One level deeper (a fifth encoder level of 256 channels: twice the receptive field, beams 126 -> 4 at
+// the bottleneck) with the mixture head: more context and capacity for a few times the multiply-adds.
+using DeepMixtureSpec = Spec<126, Channels<16, 32, 64, 128, 256>, EncoderPaddings<3, 2, 2, 2, 2>,
+                             DecoderPaddings<2, 2, 2, 2, 3>, OutputPaddings<1, 1, 1, 1, 1>, 5, 2, Skip::add,
+                             LaplaceMixtureHead<2, std::ratio<2>>, float>;
 
 }  // namespace hallucinate

@@ -19,6 +19,7 @@ struct ModelShape {
   int gamma_num = 2, gamma_den = 1;
   HeadKind head = HeadKind::point;
   int components = 1;  // a mixture's K
+  int depth = 4;       // encoder levels: 4 (16-32-64-128, the authors'), 5 (DeepMixtureSpec)
 };
 
 // One loaded network plus the scan pipeline (windows, blending, fusion) of its spec.
@@ -59,6 +60,6 @@ std::unique_ptr<Model> make_authors_add(int gamma_num, int gamma_den);
 std::unique_ptr<Model> make_authors_none(int gamma_num, int gamma_den);
 std::unique_ptr<Model> make_paper_add(int gamma_num, int gamma_den);
 std::unique_ptr<Model> make_paper_none(int gamma_num, int gamma_den);
-std::unique_ptr<Model> make_distribution(HeadKind head, int components);  // nullptr if not compiled
+std::unique_ptr<Model> make_distribution(HeadKind head, int components, int depth);  // nullptr if not compiled
 
 }  // namespace hallucinate::cli

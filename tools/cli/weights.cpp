@@ -25,6 +25,7 @@ std::string describe(const ModelShape& s) {
   std::string head;
   if (s.head == HeadKind::laplace) head = ", laplace head";
   if (s.head == HeadKind::laplace_mixture) head = ", mixture of " + std::to_string(s.components) + " laplace";
+  if (s.depth != 4) head += ", " + std::to_string(s.depth) + " levels";
   return std::to_string(s.beams) + " beams, skip " + (s.skip == Skip::add ? "add" : "none") + ", gamma " + g + head;
 }
 
@@ -32,10 +33,11 @@ std::unique_ptr<Model> make_model(const ModelShape& shape, std::string& error) {
   std::unique_ptr<Model> m;
   if (shape.head != HeadKind::point) {
     if (shape.beams == 126 && shape.skip == Skip::add && shape.gamma_num == 2 && shape.gamma_den == 1)
-      m = make_distribution(shape.head, shape.components);
+      m = make_distribution(shape.head, shape.components, shape.depth);
     if (!m)
       error = "no compiled network for " + describe(shape) +
-              " (distributional heads: 126 beams, skip add, gamma 2, laplace or a mixture of 2)";
+              " (distributional heads: 126 beams, skip add, gamma 2, laplace or a mixture of 2; the mixture also "
+              "with 5 levels, channels 16,32,64,128,256)";
     return m;
   }
   if (shape.beams == 126) m = shape.skip == Skip::add ? make_authors_add(shape.gamma_num, shape.gamma_den)
@@ -141,6 +143,14 @@ std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& fla
       error = "weights '" + path + "': metadata head = '" + *h + "'; expected point, laplace or laplace_mixture";
       return nullptr;
     }
+  }
+  if (auto c = meta("channels"); c && shape.head != HeadKind::point) {
+    int list[8], n = 0;
+    if (!io::detail::parse_int_list(*c, list, 8, n)) {
+      error = "weights '" + path + "': metadata channels = '" + *c + "' is not a list of numbers";
+      return nullptr;
+    }
+    shape.depth = n;  // which compiled spec; the loader then checks every channel count against it
   }
   float default_risk = 0.5f;
   if (auto r = meta("default_risk")) {

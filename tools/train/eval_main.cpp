@@ -74,7 +74,7 @@ int run(int argc, char** argv) {
   } catch (...) {
     throw Failure(weights + ": metadata max_range is not a number");
   }
-  const std::string head = cli::head_option_of(meta(view, "head", ""), meta(view, "components", ""));
+  const std::string head = cli::head_option_of(meta(view, "head", ""), meta(view, "components", ""), meta(view, "channels", ""));
   const bool pinball = meta(view, "loss", "") == "pinball";
   double q = NAN;
   if (pinball) {

@@ -19,14 +19,15 @@ const char* usage =
     "         [--epochs 2000] [--batch 32] [--lr 0.001] [--skip add|none] [--gamma 2|1/2|1|4]\n"
     "         [--noise 0.02 (metres, 0 = none)] [--no-flip] [--seed 0] [--threads 2] [--patience 0]\n"
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
-    "         [--head point|laplace|mixture2] [--loss rmsle|nll|pinball] [--quantile Q (pinball's level)]\n"
+    "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|pinball] [--quantile Q]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
     "allowed; y: ground truth in metres). With validation data OUT holds the best epoch by validation\n"
     "RMSLE; --patience P stops after P epochs without improvement. --resume continues from the checkpoint.\n"
     "--head laplace|mixture2: a per-beam belief (skip add, gamma 2), trained by nll (the default there); the\n"
     "point head trains by rmsle (default) or by pinball at level Q (its output: a range the truth is nearer\n"
     "than with probability Q). Then the best epoch is the best validation nll or pinball. --init from a point\n"
-    "model starts a laplace/mixture2 model from it.\n";
+    "model starts a laplace/mixture2 model from it. mixture2_deep: the mixture on DeepMixtureSpec (five\n"
+    "levels, channels 16,32,64,128,256), trained from scratch.\n";
 
 struct Settings {
   std::string train_x, train_y, val_x, val_y, out, checkpoint, init, data, skip, gamma, head;
@@ -82,7 +83,8 @@ std::unique_ptr<FileBytes> open_safetensors(const std::string& path) {
 template <class S>
 void init_from_file(const Settings& st, train::Parameters<S>& p) {
   auto f = open_safetensors(st.init);
-  const std::string head = cli::head_option_of(meta_or(f->view, "head", ""), meta_or(f->view, "components", ""));
+  const std::string head = cli::head_option_of(meta_or(f->view, "head", ""), meta_or(f->view, "components", ""),
+                                                meta_or(f->view, "channels", ""));
   auto check = [&](const char* key, const std::string& want) {
     const std::string have = meta_or(f->view, key, want);
     if (have != want) throw Failure(st.init + ": --init file has " + key + " " + have + ", this run " + want);
