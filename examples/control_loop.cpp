@@ -25,7 +25,7 @@
 #include <hallucinate_sim/sim.hpp>
 
 #ifndef HALLUCINATE_EXAMPLE_WEIGHTS
-#define HALLUCINATE_EXAMPLE_WEIGHTS "weights/default.safetensors"
+#define HALLUCINATE_EXAMPLE_WEIGHTS "weights/point.safetensors"
 #endif
 
 namespace {

@@ -3,7 +3,8 @@
 # builds the programs, runs hallucinate-navbench on the raw laser, the ground truth, the shipped model,
 # the paper's configuration and every weights file given as an argument, then the RMSLE of the same
 # models on the simulator's test split and on the held-out splits (tools/sim/recipes/held_out.recipe).
-# Writes out/navbench/results.md, the scenario files and one drawing per family; prints the tables.
+# Writes out/navbench/results.md (and .csv), the scenario files, one drawing per family and, for a
+# distributional shipped model, its trade-off over the risk level (tradeoff_{seen,held_out}.svg).
 #   usage: bash scripts/navbench.sh [WEIGHTS.safetensors ...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,12 +24,24 @@ for w in "$@"; do extra+=(--weights "$(realpath "$w")"); done
 logs=$root/../shared/data/real-scans
 [ -d "$logs" ] && extra+=(--real-logs "$logs") || echo "navbench: no real logs in $logs; that table is skipped"
 "$build/tools/navbench/hallucinate-navbench" "${extra[@]}" --markdown "$out/results.md" \
-  --scenarios "$out/scenarios" --draw "$out/drawings"
+  --scenarios "$out/scenarios" --draw "$out/drawings" --csv "$out/results.csv"
+# The shipped model's trade-off over the risk level a (a distributional model: one row per level).
+shipped=$root/weights/default.safetensors
+if /usr/bin/python3 -c "import json,struct,sys; f=open(sys.argv[1],'rb'); n=struct.unpack('<Q',f.read(8))[0]; sys.exit(0 if 'head' in json.loads(f.read(n)).get('__metadata__',{}) else 1)" "$shipped"; then
+  "$build/tools/navbench/hallucinate-navbench" --no-default-models --weights "$shipped" --name "shipped model" \
+    --risk 0.05,0.1,0.2,0.3,0.5,0.6,0.7,0.8 --csv "$out/tradeoff.csv" > "$out/tradeoff.md"
+  { cat "$out/results.csv"; tail -n +2 "$out/tradeoff.csv" | grep '^"shipped model a='; } > "$out/tradeoff_all.csv"
+  for styles in seen held_out; do
+    /usr/bin/python3 "$root/tools/navbench/tradeoff.py" "$out/tradeoff_all.csv" "$out/tradeoff_$styles.svg" --styles "$styles"
+  done
+  { echo; echo "#### The shipped model over its risk level a (seed 2026)"; echo; awk '/^#### Summary/{f=1; next} f && /^#### /{exit} f' "$out/tradeoff.md"; } \
+    | tee -a "$out/results.md"
+fi
 # RMSLE on the paper's terms beside it: the default recipe's unseen test scenes and the held-out splits.
 sim=$build/tools/sim/hallucinate-sim
 "$sim" generate --recipe "$root/tools/sim/recipes/default.recipe" --split test --out "$out/data/default" --quiet
 "$sim" generate --recipe "$root/tools/sim/recipes/held_out.recipe" --out "$out/data/held_out" --quiet
-models=("$root/weights/default.safetensors" "$root/weights/paper_config0.safetensors" "$@")
+models=("$root/weights/default.safetensors" "$root/weights/point.safetensors" "$root/weights/paper_config0.safetensors" "$@")
 {
   echo
   echo "#### RMSLE on the simulator's splits (hallucinate-eval; raw laser = predict y = x)"
@@ -37,8 +50,8 @@ models=("$root/weights/default.safetensors" "$root/weights/paper_config0.safeten
   echo "| --- | ---: | ---: | ---: |"
   baseline=""
   for m in "${models[@]}"; do
-    a=$("$build/tools/train/hallucinate-eval" --weights "$m" --data "$out/data/default" --split test)
-    b=$("$build/tools/train/hallucinate-eval" --weights "$m" --data "$out/data/held_out" --split test_held_out_styles --split test_held_out_layout)
+    a=$("$build/tools/train/hallucinate-eval" --weights "$m" --data "$out/data/default" --split test | grep '^split ')
+    b=$("$build/tools/train/hallucinate-eval" --weights "$m" --data "$out/data/held_out" --split test_held_out_styles --split test_held_out_layout | grep '^split ')
     echo "| $(basename "$m") | $(echo "$a" | awk '{print $6}') | $(echo "$b" | awk 'NR==1{print $6}') | $(echo "$b" | awk 'NR==2{print $6}') |"
     baseline="| raw laser | $(echo "$a" | awk '{print $8}') | $(echo "$b" | awk 'NR==1{print $8}') | $(echo "$b" | awk 'NR==2{print $8}') |"
   done

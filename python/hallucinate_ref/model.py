@@ -94,3 +94,19 @@ class AutoEncoder(nn.Module):
 
 def make_model(shape="authors", skip="add", gamma=Fraction(2), **kw):
     return AutoEncoder(**SPECS[shape], skip=skip, gamma=gamma, **kw)
+
+
+def model_from_metadata(meta):
+    """The AutoEncoder a weights file's __metadata__ describes (the keys metadata() writes; absent
+    lists default to the authors' shape), so any shipped file loads with strict=True."""
+    def ints(key, default):
+        return tuple(int(v) for v in meta[key].split(",")) if key in meta else default
+    channels = ints("channels", (16, 32, 64, 128))
+    depth = len(channels)
+    return AutoEncoder(beams=int(meta.get("beams", 126)), channels=channels, kernel=int(meta.get("kernel", 5)),
+                       stride=int(meta.get("stride", 2)),
+                       encoder_padding=ints("encoder_padding", (3,) + (2,) * (depth - 1)),
+                       decoder_padding=ints("decoder_padding", (2,) * (depth - 1) + (3,)),
+                       output_padding=ints("output_padding", (1,) * depth), skip=meta.get("skip", "add"),
+                       gamma=Fraction(meta.get("gamma", "2")), max_range=float(meta.get("max_range", 30.0)),
+                       head=meta.get("head", "point"), components=int(meta.get("components", 1)))

@@ -121,11 +121,19 @@ TEST_CASE("files written by the PyTorch-side writer carry a crc32 that verifies"
   CHECK_MESSAGE(s.ok(), s.message());
 }
 
-TEST_CASE("the shipped weights carry a crc32 that verifies") {
-  const Bytes b = test::read_file(std::string(HALLUCINATE_SOURCE_DIR) + "/weights/default.safetensors");
-  CHECK(stated_crc(b).size() == 8);
-  const Status s = load_checked(b);
+TEST_CASE("the committed weights carry a crc32 that verifies") {
+  const Bytes point = test::read_file(std::string(HALLUCINATE_SOURCE_DIR) + "/weights/point.safetensors");
+  CHECK(stated_crc(point).size() == 8);
+  const Status s = load_checked(point);
   CHECK_MESSAGE(s.ok(), s.message());
+  // The shipped mixture, written by python/hallucinate_ref (tools/train/choose_risk.py), into its own spec.
+  Bytes shipped = test::read_file(std::string(HALLUCINATE_SOURCE_DIR) + "/weights/default.safetensors");
+  CHECK(stated_crc(shipped).size() == 8);
+  auto net = std::make_unique<Network<DeepMixtureSpec>>();
+  const Status m = io::load_safetensors(shipped.data(), shipped.size(), *net);
+  CHECK_MESSAGE(m.ok(), m.message());
+  shipped[shipped.size() / 2] ^= 0x10;  // one flipped bit in the data: the checksum refuses it
+  CHECK(io::load_safetensors(shipped.data(), shipped.size(), *net).code() == StatusCode::checksum_mismatch);
 }
 
 TEST_CASE("a file written by the C++ trainer's writer carries a crc32 that verifies") {

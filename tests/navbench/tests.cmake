@@ -14,6 +14,15 @@ if(TARGET hallucinate-navbench)
   add_test(NAME navbench_missing_weights COMMAND hallucinate-navbench --weights ${CMAKE_CURRENT_BINARY_DIR}/no-such.safetensors)
   set_tests_properties(navbench_missing_weights PROPERTIES
     PASS_REGULAR_EXPRESSION "^hallucinate-navbench: cannot read weights '[^']*no-such.safetensors': No such file or directory\n$")
+  # --risk: only after a --weights of a distributional model, and only probabilities.
+  add_test(NAME navbench_risk_on_point_model
+           COMMAND hallucinate-navbench --weights ${PROJECT_SOURCE_DIR}/weights/paper_config0.safetensors --risk 0.1)
+  set_tests_properties(navbench_risk_on_point_model PROPERTIES
+    PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --risk needs a distributional head; '[^']*paper_config0.safetensors' is a point model\n$")
+  add_test(NAME navbench_bad_risk
+           COMMAND hallucinate-navbench --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors --risk 0.1,1.5)
+  set_tests_properties(navbench_bad_risk PROPERTIES
+    PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --risk '1.5' is not a probability in \\[0.001, 0.999\\]\n$")
 endif()
 # The real-geometry test's casting (tools/navbench/real_geometry.py) on a synthetic cloud.
 add_test(NAME navbench_real_geometry_test COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/real_geometry_test.py)

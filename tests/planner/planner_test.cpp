@@ -53,10 +53,10 @@ TEST_CASE("a perfect hallucination (the ground truth): the planner stops clear o
   CHECK(truth.path.points.size() > 10);  // it still drives toward the goal
 }
 
-// Known gap of the shipped model (docs/tables.md): it does not yet see this table well enough, so both
-// paths cross it. Marked should_fail: it turns red as soon as a model that sees the table ships,
-// and the marker is then removed.
-TEST_CASE("the shipped model: the hallucinated path does not cross the table" * doctest::should_fail()) {
+// The shipped model at its default risk level (the weights file's default_risk): the raw scan's path
+// crosses the table, the hallucinated one does not (it stops short: the doorway is blocked). The point
+// model that shipped before could not see this table (docs/tables.md); this case was should_fail then.
+TEST_CASE("the shipped model: the hallucinated path does not cross the table") {
   const std::string weights = std::string(HALLUCINATE_SOURCE_DIR) + "/weights/default.safetensors";
   if (!std::ifstream(weights).good()) {
     MESSAGE("skipped: " << weights << " is not there yet (random golden weights cannot see a table)");

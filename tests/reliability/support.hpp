@@ -15,10 +15,10 @@ namespace hallucinate::reliability {
 
 using Net = Network<DefaultSpec>;
 
-// The shipped weights once the trainer has committed them; until then the PyTorch golden of the same
-// shape and format, so the tests run today and switch over by themselves.
+// The trained point model (weights/point.safetensors, the shape these tests run), else the PyTorch
+// golden of the same shape and format.
 inline std::string default_weights_path() {
-  const std::string shipped = std::string(HALLUCINATE_SOURCE_DIR) + "/weights/default.safetensors";
+  const std::string shipped = std::string(HALLUCINATE_SOURCE_DIR) + "/weights/point.safetensors";
   if (std::FILE* f = std::fopen(shipped.c_str(), "rb")) {
     std::fclose(f);
     return shipped;

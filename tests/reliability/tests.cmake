@@ -12,7 +12,7 @@ set_tests_properties(thread_test PROPERTIES COST 300)
 find_package(Threads REQUIRED)
 target_link_libraries(thread_test PRIVATE Threads::Threads)
 foreach(_t hostile_input_test truncation_test known_gaps_test thread_test)
-  # weights/default.safetensors is used as soon as it exists (support.hpp).
+  # weights/point.safetensors is used when it exists (support.hpp).
   target_compile_definitions(${_t} PRIVATE HALLUCINATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 

@@ -62,13 +62,18 @@ if(TARGET hallucinate-train AND TARGET hallucinate-eval)
             --work ${CMAKE_CURRENT_BINARY_DIR}/train_head_cli)
 endif()
 
-# The shipped model (weights/default.safetensors, committed): C++ loader, PyTorch loader, agreement.
+# The committed models (weights/default.safetensors, the shipped mixture; weights/point.safetensors):
+# C++ loader, PyTorch loader, agreement.
 hallucinate_test(train_weights_test train/weights_test.cpp)
-target_compile_definitions(train_weights_test PRIVATE HALLUCINATE_WEIGHTS_FILE="${PROJECT_SOURCE_DIR}/weights/default.safetensors")
+target_compile_definitions(train_weights_test PRIVATE
+  HALLUCINATE_SHIPPED_WEIGHTS_FILE="${PROJECT_SOURCE_DIR}/weights/default.safetensors"
+  HALLUCINATE_POINT_WEIGHTS_FILE="${PROJECT_SOURCE_DIR}/weights/point.safetensors")
 if(TARGET hallucinate-eval)
-  add_test(NAME train_weights_pytorch_test
-    COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/weights_check.py
-            ${PROJECT_SOURCE_DIR}/weights/default.safetensors $<TARGET_FILE:hallucinate-eval> ${CMAKE_CURRENT_BINARY_DIR}/train_weights)
+  foreach(_w default point)
+    add_test(NAME train_weights_pytorch_test_${_w}
+      COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/weights_check.py
+              ${PROJECT_SOURCE_DIR}/weights/${_w}.safetensors $<TARGET_FILE:hallucinate-eval> ${CMAKE_CURRENT_BINARY_DIR}/train_weights_${_w})
+  endforeach()
 endif()
 
 # The distributional heads trained in C++: NLL lowers the loss and calibrates; --init from a point

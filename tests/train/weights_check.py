@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""The shipped weights load into the PyTorch reference (strict) and PyTorch's test RMSLE on a
-synthetic set agrees with hallucinate-eval's (the C++ loader and network) to 1e-5."""
+"""A shipped weights file loads into the PyTorch reference its metadata describes (strict; any head)
+and PyTorch's test RMSLE on a synthetic set (of the median, for a belief) agrees with
+hallucinate-eval's (the C++ loader and network) to 1e-5."""
 import os
 import subprocess
 import sys
@@ -10,12 +11,12 @@ import torch
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
-from hallucinate_ref import load_file, make_model  # noqa: E402
+from hallucinate_ref import load_file, model_from_metadata  # noqa: E402
 from train import evaluate, preprocess  # noqa: E402
 
 weights, evaluator, work = sys.argv[1:4]
 tensors, meta = load_file(weights)
-model = make_model("authors", skip=meta["skip"], gamma=meta["gamma"])
+model = model_from_metadata(meta)
 model.load_state_dict(tensors, strict=True)
 os.makedirs(work, exist_ok=True)
 rng = np.random.default_rng(1)

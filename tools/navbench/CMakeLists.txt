@@ -7,7 +7,8 @@ target_link_libraries(hallucinate_navbench INTERFACE hallucinate_planner_figure 
 add_executable(hallucinate-navbench main.cpp)
 target_link_libraries(hallucinate-navbench PRIVATE hallucinate_navbench hallucinate_warnings)
 target_compile_definitions(hallucinate-navbench PRIVATE
-  HALLUCINATE_PAPER_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/paper_config0.safetensors")
+  HALLUCINATE_PAPER_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/paper_config0.safetensors"
+  HALLUCINATE_POINT_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/point.safetensors")
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   target_compile_options(hallucinate-navbench PRIVATE -O2)
 endif()

@@ -26,9 +26,10 @@ namespace {
 const char* usage =
     "usage: hallucinate-navbench [--weights FILE [--name NAME] [--risk A,B,...]]... [--no-default-models] [--seed N]\n"
     "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
-    "                            [--real-logs DIR] [--csv FILE]\n"
-    "Rows: the raw laser, the ground truth, the shipped model and the paper's configuration\n"
-    "(weights/paper_config0.safetensors), then every --weights FILE (named NAME or by the file); a\n"
+    "                            [--real-logs DIR] [--csv FILE] [--scenarios-only]\n"
+    "Rows: the raw laser, the ground truth, the shipped model, the point model that shipped before it\n"
+    "(weights/point.safetensors) and the paper's configuration (weights/paper_config0.safetensors), then\n"
+    "every --weights FILE (named NAME or by the file); a\n"
     "distributional model gives one row per --risk level a (it fuses r_a; default: the file's default_risk,\n"
     "else the median).\n"
     "--per-family N draws N scenarios of every family and style (default: 40 / 64 seen blocked / free,\n"
@@ -37,7 +38,8 @@ const char* usage =
     "family and style, planned on the raw laser and on the first model's output, as DIR/FAMILY_BEAMS.svg.\n"
     "--real-logs DIR: every model on the CARMEN logs in DIR (aces, csail, freiburg-101, orebro .log.gz):\n"
     "how many of the laser's beams the output pulls in, by range (no ground truth there).\n"
-    "--csv FILE: the summary figures, one line per row, scan geometry and style (for tradeoff.py).\n";
+    "--csv FILE: the summary figures, one line per row, scan geometry and style (for tradeoff.py).\n"
+    "--scenarios-only: write --scenarios DIR and stop (training data for tools/train/train_mixture.sh).\n";
 
 std::string pct(int num, int den) {
   if (den == 0) return "-";
@@ -285,6 +287,7 @@ int run(int argc, char** argv) {
   std::uint64_t seed = 2026;
   int per_family = 0;
   std::string markdown, scenarios, drawings, logs, csv_file;
+  bool scenarios_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -334,6 +337,8 @@ int run(int argc, char** argv) {
       scenarios = value("a folder");
     } else if (a == "--draw") {
       drawings = value("a folder");
+    } else if (a == "--scenarios-only") {
+      scenarios_only = true;
     } else if (a == "--csv") {
       csv_file = value("a file");
     } else if (a == "--real-logs") {
@@ -342,12 +347,14 @@ int run(int argc, char** argv) {
       throw std::runtime_error("unknown argument '" + a + "' (see --help)");
     }
   }
+  if (scenarios_only && scenarios.empty()) throw std::runtime_error("--scenarios-only needs --scenarios DIR");
   std::vector<Row> rows;
   rows.push_back({"raw laser", Row::Kind::laser, nullptr});
   rows.push_back({"ground truth", Row::Kind::truth, nullptr});
   std::vector<Weights> all = models;
   if (defaults) {
     all.insert(all.begin(), {"paper's configuration", HALLUCINATE_PAPER_WEIGHTS, {}});
+    all.insert(all.begin(), {"point model", HALLUCINATE_POINT_WEIGHTS, {}});
     all.insert(all.begin(), {"shipped model", cli::default_weights_path(argv[0]), {}});
   }
   for (const Weights& w : all) {
@@ -372,6 +379,11 @@ int run(int argc, char** argv) {
   const std::vector<Case> cases = make_cases(counts, seed, why);
   const auto t1 = std::chrono::steady_clock::now();
   if (!scenarios.empty()) write_scenarios(scenarios, cases);
+  if (scenarios_only) {
+    std::printf("hallucinate-navbench: %zu scenarios (seed %llu) written to %s\n", cases.size(),
+                static_cast<unsigned long long>(seed), scenarios.c_str());
+    return 0;
+  }
   Results results;
   if (const Status s = evaluate(rows, cases, results); !s) throw std::runtime_error(s.message());
   if (!drawings.empty()) draw(drawings, rows, cases);

@@ -2,8 +2,12 @@
 on reachable goals, one point per row, a distributional model's risk levels joined into a curve.
 
     /usr/bin/python3 tools/navbench/tradeoff.py RESULTS.csv OUT.svg [--styles seen|held_out]
+    /usr/bin/python3 tools/navbench/tradeoff.py RESULTS.csv --budget 20,30   # a table, no plot
 
-RESULTS.csv is what `hallucinate-navbench --csv` writes; nothing here computes a figure of its own.
+RESULTS.csv is what `hallucinate-navbench --csv` writes (several may be concatenated). --budget B: each
+model's collision rate at a false-block rate of B %, read off its curve over the risk levels by linear
+interpolation between neighbouring levels ('-' where its curve does not reach B), per geometry and
+style: one number per curve to compare models whose levels mean different things.
 """
 import argparse
 import csv
@@ -21,12 +25,50 @@ def family_of(name):
     return re.sub(r" a=[0-9.e-]+$", "", name)
 
 
+def collisions_at(points, fb):
+    """The lowest collision rate on the curve through `points` (false blocks, collisions) at false-block
+    rate fb, by linear interpolation between neighbouring points; None if no segment spans fb."""
+    pts = sorted(set(points))
+    best = None
+    for (f1, c1), (f2, c2) in zip(pts, pts[1:]):
+        if f1 <= fb <= f2 and f2 > f1:
+            c = c1 + (c2 - c1) * (fb - f1) / (f2 - f1)
+            best = c if best is None else min(best, c)
+    return best
+
+
+def budget_table(path, budgets):
+    curves = defaultdict(list)
+    for r in csv.DictReader(open(path)):
+        if r["row"] == "row" or not r["collision_rate"]:
+            continue
+        key = (family_of(r["row"]), int(r["beams"]), r["styles"])
+        curves[key].append((100 * float(r["false_block_rate"] or 0), 100 * float(r["collision_rate"])))
+    names = list(dict.fromkeys(k[0] for k in curves))
+    head = [f"{g} beams {s.replace('_', '-')}, FB {b:g} %" for g in (126, 541) for s in ("seen", "held_out") for b in budgets]
+    print("| model | " + " | ".join(head) + " |")
+    print("| --- |" + " ---: |" * len(head))
+    for n in names:
+        cells = []
+        for g in (126, 541):
+            for s in ("seen", "held_out"):
+                for b in budgets:
+                    c = collisions_at(curves.get((n, g, s), []), b)
+                    cells.append("-" if c is None else f"{c:.1f} %")
+        print(f"| {n} | " + " | ".join(cells) + " |")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("csv")
-    p.add_argument("svg")
+    p.add_argument("svg", nargs="?")
     p.add_argument("--styles", default="held_out", choices=["seen", "held_out"])
+    p.add_argument("--budget", help="false-block rates in %%, e.g. 20,30: print collisions there")
     a = p.parse_args()
+    if a.budget:
+        return budget_table(a.csv, [float(b) for b in a.budget.split(",")])
+    if not a.svg:
+        p.error("OUT.svg is needed without --budget")
     rows = [r for r in csv.DictReader(open(a.csv)) if r["styles"] == a.styles and r["collision_rate"]]
     if not rows:
         raise SystemExit(f"tradeoff.py: no '{a.styles}' rows in {a.csv}")

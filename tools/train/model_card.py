@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes weights/MODEL_CARD.md and the file to ship from one run of tools/train/train_shipped.sh:
+"""Writes weights/POINT_MODEL.md and the file to ship from one run of tools/train/train_shipped.sh:
 every figure is read from that run's logs (stage*.log) and its hallucinate-eval output (eval.txt),
 none is typed. The shipped file is the run's model.safetensors, tensors unchanged, with the test
 figures and the recipe added to its metadata (and its crc32 renewed)."""
@@ -47,7 +47,7 @@ def main():
     lrs = ("1e-3", "2e-4", "5e-5")
     stages = "\n".join(f"  {i + 1}. lr {lrs[i]}, seed {i}, {s['epochs']} epochs, kept the best by validation: epoch "
                        f"{s['best_epoch']} (val RMSLE {s['val']:.5f})" for i, s in enumerate(st))
-    card = f"""# weights/default.safetensors: model card
+    card = f"""# weights/point.safetensors: the point model (shipped as default.safetensors until session 6)
 
 Written by `tools/train/model_card.py` from the run of `tools/train/train_shipped.sh` that made the
 file; every figure below comes from that run's logs and `hallucinate-eval`.

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Trains the shipped model, weights/default.safetensors, from nothing (Table I configuration 0: skip
+# Trains the point model, weights/point.safetensors (the shipped model until the mixture of
+# tools/train/train_mixture.sh replaced it), from nothing (Table I configuration 0: skip
 # add, gamma 2, noise 0.02 m): the tables_passages dataset (the default recipe plus corridors blocked
 # by tables, tables in front of doorways and tables spanning doorways, docs/tables.md), its five
 # training splits joined in the order of train_splits below, then three stages at falling learning
@@ -35,4 +36,4 @@ common=(--train-x "$data/train_all_x.npy" --train-y "$data/train_all_y.npy" --va
   --split test_doorways --split test_doorway_tables --split test_doorway_tables_deep | tee "$work/eval.txt"
 /usr/bin/python3 "$root/tools/train/model_card.py" --work "$work" --out "$work/MODEL_CARD.md" \
   --weights-out "$work/default.safetensors" --train-splits "${train_splits[@]}"
-echo "trained: $work/default.safetensors and $work/MODEL_CARD.md (copy both into weights/ to ship)"
+echo "trained: $work/default.safetensors and $work/MODEL_CARD.md (copy into weights/ as point.safetensors and POINT_MODEL.md)"

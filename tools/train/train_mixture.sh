@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Trains the shipped model, weights/default.safetensors, from nothing: a mixture of two Laplace
+# hypotheses per beam (head.hpp) on DeepMixtureSpec (five levels, 16-32-64-128-256), by negative
+# log-likelihood, on the point model's data (tables_passages.recipe, the five training splits of
+# train_shipped.sh) plus training pairs from navigation-benchmark-like scenes of the seen styles drawn
+# with another seed than the benchmark's (tools/train/navbench_windows.py); then chooses its default
+# risk level on validation scenes of the benchmark (seed 11, seen styles; tools/train/choose_risk.py)
+# and evaluates it. One thread; a rerun with the same build gives the same file.
+#   usage: tools/train/train_mixture.sh BUILD WORK      (BUILD: a build with the tools; WORK: scratch)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+build=$(cd "$1" && pwd)
+work=$2
+mkdir -p "$work"
+py=/usr/bin/python3
+data=$work/dataset
+"$build/tools/sim/hallucinate-sim" generate --recipe "$root/tools/sim/recipes/tables_passages.recipe" --out "$data" --quiet
+"$build/tools/navbench/hallucinate-navbench" --seed 7 --per-family 1500 --scenarios "$work/scenes" --scenarios-only
+$py "$root/tools/train/navbench_windows.py" "$work/scenes" "$work/scene_pairs"
+train_splits=(train train_passages train_doorways train_doorway_tables train_doorway_tables_deep)
+$py - "$data" "$work/scene_pairs" "${train_splits[@]}" <<'EOF'
+import sys
+import numpy as np
+d, scenes = sys.argv[1:3]
+for axis in ("x", "y"):
+    parts = [np.load(f"{d}/{split}_{axis}.npy") for split in sys.argv[3:]] + [np.load(f"{scenes}/train_{axis}.npy")]
+    np.save(f"{d}/train_all_{axis}.npy", np.concatenate(parts).astype(np.float32))
+EOF
+"$build/tools/train/hallucinate-train" --train-x "$data/train_all_x.npy" --train-y "$data/train_all_y.npy" \
+  --val-x "$data/val_x.npy" --val-y "$data/val_y.npy" --head mixture2_deep --loss nll --noise 0.02 --threads 1 \
+  --lr 0.001 --seed 3 --epochs 20 --out "$work/model.safetensors" | tee "$work/train.log"
+"$build/tools/navbench/hallucinate-navbench" --no-default-models --seed 11 --per-family 10 \
+  --weights "$work/model.safetensors" --name model --risk 0.05,0.1,0.2,0.3,0.5,0.6,0.7,0.8 \
+  --csv "$work/validation.csv" > "$work/validation.md"
+$py "$root/tools/train/choose_risk.py" --csv "$work/validation.csv" --name model --weights "$work/model.safetensors" \
+  --out "$work/default.safetensors" | tee "$work/choose_risk.txt"
+held=$work/held_out
+"$build/tools/sim/hallucinate-sim" generate --recipe "$root/tools/sim/recipes/held_out.recipe" --out "$held" --quiet
+"$build/tools/train/hallucinate-eval" --weights "$work/default.safetensors" --data "$data" --split test \
+  --split test_perpendicular_tables --split test_lone_objects --split test_glass --split test_passages \
+  --split test_doorways --split test_doorway_tables --split test_doorway_tables_deep \
+  --calibration "$work/calibration_test.csv" | tee "$work/eval.txt"
+"$build/tools/train/hallucinate-eval" --weights "$work/default.safetensors" --data "$held" \
+  --split test_held_out_styles --split test_held_out_layout --calibration "$work/calibration_held_out.csv" \
+  | tee "$work/eval_held_out.txt"
+echo "trained: $work/default.safetensors (copy into weights/ to ship; the card is weights/MODEL_CARD.md)"
