@@ -65,9 +65,10 @@ void BM_DepthProjection(benchmark::State& state) {
   const LaserSpec l = LaserSpec::s300(128);
   std::vector<float> out(l.beams);
   const auto model = cam.model();
+  const auto geometry = hallucinate::groundtruth::scan_geometry(l.angle_min(), l.angle_increment, l.beams);
   for (auto _ : state) {
-    auto st = hallucinate::groundtruth::project_depth_to_scan({img.data(), cam.width, cam.height, 0}, model,
-                                                              {l.angle_min(), l.angle_increment, l.beams}, {}, out.data(), out.size());
+    auto st = hallucinate::groundtruth::project_depth_to_scan({img.data(), cam.width, cam.height, 0}, model, geometry,
+                                                              {}, out.data(), out.size());
     benchmark::DoNotOptimize(st);
     benchmark::DoNotOptimize(out.data());
   }

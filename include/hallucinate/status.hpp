@@ -25,6 +25,12 @@ enum class StatusCode {
   checksum_mismatch, // the file's crc32 metadata does not match its bytes: the file is damaged
   checksum_missing,  // the caller requires a crc32 checksum and the file has none
   head_mismatch,     // the file's output head (point, laplace, a mixture of K) is not the spec's
+  // The depth-image ground truth's (groundtruth/); a null buffer or a short output is a bad_argument.
+  bad_image_size,    // zero width/height, or row_stride smaller than width
+  bad_intrinsics,    // fx, fy not positive and finite, or cx, cy not finite
+  bad_camera_pose,   // non-finite mount values, or NaN depth limits
+  bad_scan_geometry, // no beams, non-positive increment, more than 360 degrees, or count mismatch
+  bad_height_band,   // eps > robot_height, or NaN
 };
 
 // A status with a one-line message a user can act on. Fixed size: no allocation.

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "hallucinate/groundtruth/groundtruth.hpp"
@@ -23,7 +24,13 @@ gt::DepthCamera flat_camera(std::size_t w, std::size_t h, double height) {
   return c;
 }
 
-gt::ScanGeometry scan128() { return {-63.5 * deg(0.5), deg(0.5), 128}; }
+gt::ScanGeometry scan128() { return gt::scan_geometry(-63.5 * deg(0.5), deg(0.5), 128); }
+std::size_t beams(const gt::ScanGeometry& g) { return static_cast<std::size_t>(g.count); }
+
+// The code of a failed call, and its one-line message (the codes a null buffer and a short output
+// share, bad_argument, are told apart by it).
+hallucinate::StatusCode code_of(const hallucinate::Status& s) { return s.code(); }
+std::string message_of(const hallucinate::Status& s) { return s.message(); }
 
 }  // namespace
 
@@ -32,13 +39,13 @@ TEST_CASE("a wall facing a level camera projects to 2 / cos(bearing), closest co
   std::vector<float> img(w * h, 2.0f);  // every pixel 2 m deep: a wall at x = 2
   const auto cam = flat_camera(w, h, 0.8);
   const auto geo = scan128();
-  std::vector<float> out(geo.beam_count);
-  std::vector<std::uint32_t> counts(geo.beam_count);
+  std::vector<float> out(beams(geo));
+  std::vector<std::uint32_t> counts(beams(geo));
   REQUIRE(gt::project_depth_to_scan({img.data(), w, h, 0}, cam, geo, {}, out.data(), out.size(), counts.data(),
-                                    counts.size()) == gt::Status::ok);
+                                    counts.size()).ok());
   // Hand answer: column u looks along bearing atan(-(u - cx) / fx) and meets the wall at
   // 2 * sqrt(1 + ((u - cx) / fx)^2); each beam keeps its closest column.
-  std::vector<double> expect(geo.beam_count, -1);
+  std::vector<double> expect(beams(geo), -1);
   for (std::size_t u = 0; u < w; ++u) {
     const double right = (u - cam.intrinsics.cx) / cam.intrinsics.fx;
     const double b = std::atan(-right);
@@ -47,7 +54,7 @@ TEST_CASE("a wall facing a level camera projects to 2 / cos(bearing), closest co
     if (expect[i] < 0 || r < expect[i]) expect[i] = r;
   }
   std::size_t seen = 0;
-  for (std::size_t i = 0; i < geo.beam_count; ++i) {
+  for (std::size_t i = 0; i < beams(geo); ++i) {
     if (expect[i] < 0) {
       CHECK(std::isnan(out[i]));
       CHECK(counts[i] == 0);
@@ -75,14 +82,12 @@ TEST_CASE("points outside [eps, H] and invalid depths are dropped") {
   img[20 * w + 19] = nan_f;
   img[20 * w + 21] = inf_f;
   const auto geo = scan128();
-  std::vector<float> out(geo.beam_count);
-  REQUIRE(gt::project_depth_to_scan({img.data(), w, h, 0}, cam, geo, {0.05, 1.5}, out.data(), out.size()) ==
-          gt::Status::ok);
+  std::vector<float> out(beams(geo));
+  REQUIRE(gt::project_depth_to_scan({img.data(), w, h, 0}, cam, geo, {0.05, 1.5}, out.data(), out.size()).ok());
   for (float r : out)
     if (!std::isnan(r)) CHECK(r >= 1.0f);  // the 0.6 m points are above H
   // Lower the robot height under the camera: now every point is above H and nothing is kept.
-  REQUIRE(gt::project_depth_to_scan({img.data(), w, h, 0}, cam, geo, {0.05, 0.5}, out.data(), out.size()) ==
-          gt::Status::ok);
+  REQUIRE(gt::project_depth_to_scan({img.data(), w, h, 0}, cam, geo, {0.05, 0.5}, out.data(), out.size()).ok());
   for (float r : out) CHECK(std::isnan(r));
 }
 
@@ -91,9 +96,9 @@ TEST_CASE("camera yaw and a 360-degree ring: a camera looking back fills the bea
   std::vector<float> img(w * h, 3.0f);
   auto cam = flat_camera(w, h, 0.8);
   cam.mount.yaw = pi;
-  const gt::ScanGeometry ring{-359.5 * deg(0.5), deg(0.5), 720};
+  const gt::ScanGeometry ring = gt::scan_geometry(-359.5 * deg(0.5), deg(0.5), 720);
   std::vector<float> out(720);
-  REQUIRE(gt::project_depth_to_scan({img.data(), w, h, 0}, cam, ring, {}, out.data(), out.size()) == gt::Status::ok);
+  REQUIRE(gt::project_depth_to_scan({img.data(), w, h, 0}, cam, ring, {}, out.data(), out.size()).ok());
   CHECK(std::isfinite(out[0]));
   CHECK(std::isfinite(out[719]));
   CHECK(out[0] == doctest::Approx(3.0).epsilon(0.01));
@@ -104,22 +109,30 @@ TEST_CASE("status codes instead of exceptions") {
   std::vector<float> img(4, 1.0f), out(128);
   const auto cam = flat_camera(2, 2, 1.0);
   const auto geo = scan128();
-  CHECK(gt::project_depth_to_scan({nullptr, 2, 2, 0}, cam, geo, {}, out.data(), 128) == gt::Status::null_pointer);
-  CHECK(gt::project_depth_to_scan({img.data(), 0, 2, 0}, cam, geo, {}, out.data(), 128) == gt::Status::bad_image_size);
-  CHECK(gt::project_depth_to_scan({img.data(), 2, 2, 1}, cam, geo, {}, out.data(), 128) == gt::Status::bad_image_size);
+  using hallucinate::StatusCode;
+  const auto null_buffer = gt::project_depth_to_scan({nullptr, 2, 2, 0}, cam, geo, {}, out.data(), 128);
+  CHECK(code_of(null_buffer) == StatusCode::bad_argument);
+  CHECK(message_of(null_buffer) == "null buffer pointer");
+  CHECK(code_of(gt::project_depth_to_scan({img.data(), 0, 2, 0}, cam, geo, {}, out.data(), 128)) ==
+        StatusCode::bad_image_size);
+  CHECK(code_of(gt::project_depth_to_scan({img.data(), 2, 2, 1}, cam, geo, {}, out.data(), 128)) ==
+        StatusCode::bad_image_size);
   auto bad = cam;
   bad.intrinsics.fx = 0;
-  CHECK(gt::project_depth_to_scan({img.data(), 2, 2, 0}, bad, geo, {}, out.data(), 128) == gt::Status::bad_intrinsics);
-  CHECK(gt::project_depth_to_scan({img.data(), 2, 2, 0}, cam, {0, 0, 128}, {}, out.data(), 128) ==
-        gt::Status::bad_scan_geometry);
-  CHECK(gt::project_depth_to_scan({img.data(), 2, 2, 0}, cam, {0, deg(1), 400}, {}, out.data(), 128) ==
-        gt::Status::bad_scan_geometry);
-  CHECK(gt::project_depth_to_scan({img.data(), 2, 2, 0}, cam, geo, {1.0, 0.5}, out.data(), 128) ==
-        gt::Status::bad_height_band);
-  CHECK(gt::project_depth_to_scan({img.data(), 2, 2, 0}, cam, geo, {}, out.data(), 127) == gt::Status::output_too_small);
+  CHECK(code_of(gt::project_depth_to_scan({img.data(), 2, 2, 0}, bad, geo, {}, out.data(), 128)) ==
+        StatusCode::bad_intrinsics);
+  CHECK(code_of(gt::project_depth_to_scan({img.data(), 2, 2, 0}, cam, gt::scan_geometry(0, 0, 128), {}, out.data(),
+                                          128)) == StatusCode::bad_scan_geometry);
+  CHECK(code_of(gt::project_depth_to_scan({img.data(), 2, 2, 0}, cam, gt::scan_geometry(0, deg(1), 400), {},
+                                          out.data(), 128)) == StatusCode::bad_scan_geometry);
+  CHECK(code_of(gt::project_depth_to_scan({img.data(), 2, 2, 0}, cam, geo, {1.0, 0.5}, out.data(), 128)) ==
+        StatusCode::bad_height_band);
+  const auto short_output = gt::project_depth_to_scan({img.data(), 2, 2, 0}, cam, geo, {}, out.data(), 127);
+  CHECK(code_of(short_output) == StatusCode::bad_argument);
+  CHECK(message_of(short_output) == "output buffer smaller than the beam count");
   std::vector<float> laser(127);
-  CHECK(gt::ground_truth_from_depth({img.data(), 2, 2, 0}, cam, geo, {}, laser.data(), 127, out.data(), 128, out.data(),
-                                    128) == gt::Status::bad_scan_geometry);
+  CHECK(code_of(gt::ground_truth_from_depth({img.data(), 2, 2, 0}, cam, geo, {}, laser.data(), 127, out.data(), 128,
+                                            out.data(), 128)) == StatusCode::bad_scan_geometry);
 }
 
 TEST_CASE("fusion is min(laser, camera), with the special values of a real scan") {
@@ -185,7 +198,7 @@ TEST_CASE("depth-camera pipeline agrees with the analytic ground truth within ca
   const auto model = cam.model();
   const auto& k = model.intrinsics;
   const LaserSpec laser = LaserSpec::s300(128);
-  const gt::ScanGeometry geo{laser.angle_min(), laser.angle_increment, laser.beams};
+  const gt::ScanGeometry geo = gt::scan_geometry(laser.angle_min(), laser.angle_increment, laser.beams);
 
   // Geometry of the camera needed for the tolerance, from its model by hand:
   // horizontal reach of a pixel ray per metre of depth (range = depth * reach), and the
@@ -210,7 +223,7 @@ TEST_CASE("depth-camera pipeline agrees with the analytic ground truth within ca
     std::vector<float> yc(laser.beams);
     std::vector<std::uint32_t> counts(laser.beams);
     REQUIRE(gt::project_depth_to_scan({img.data(), cam.width, cam.height, 0}, model, geo, {0.05, 1.5}, yc.data(),
-                                      yc.size(), counts.data(), counts.size()) == gt::Status::ok);
+                                      yc.size(), counts.data(), counts.size()).ok());
     std::size_t in_view = 0, agree = 0;
     for (std::size_t i = 0; i < laser.beams; ++i) {
       const double th = laser.angle(i), half = 0.5 * laser.angle_increment;

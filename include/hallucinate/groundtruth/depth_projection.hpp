@@ -16,7 +16,8 @@
 #include <limits>
 
 #include "../numbers.hpp"
-#include "status.hpp"
+#include "../scan/view.hpp"
+#include "../status.hpp"
 
 namespace hallucinate::groundtruth {
 
@@ -57,13 +58,24 @@ struct DepthCamera {
   DepthLimits limits;
 };
 
-// The laser scan the projection is binned into: beam i points at angle_min + i * angle_increment
-// (counter-clockwise, ROS LaserScan convention). A scan covering 360 degrees wraps around.
-struct ScanGeometry {
-  double angle_min = 0;
-  double angle_increment = 0;
-  std::size_t beam_count = 0;
-};
+// The laser scan the projection is binned into: the scan front end's ScanGeometry (a LaserScan
+// without its data, e.g. scan::view_of(msg).geometry()). Beam i points at angle_min + i *
+// angle_increment (counter-clockwise, ROS LaserScan convention); a scan covering 360 degrees wraps
+// around. Only angle_min, angle_increment and count are read (angle_increment must be positive);
+// angle_max and the range limits are not.
+using ScanGeometry = scan::ScanGeometry;
+
+// The geometry of `beam_count` beams from angle_min, angle_increment apart (angle_max filled in,
+// range limits left 0: the ground truth does not read them).
+inline ScanGeometry scan_geometry(double angle_min, double angle_increment, std::size_t beam_count) {
+  ScanGeometry g;
+  g.angle_min = static_cast<float>(angle_min);
+  g.angle_increment = static_cast<float>(angle_increment);
+  g.count = beam_count > static_cast<std::size_t>(std::numeric_limits<int>::max()) ? 0 : static_cast<int>(beam_count);
+  const double last = beam_count > 0 ? static_cast<double>(beam_count - 1) : 0.0;
+  g.angle_max = static_cast<float>(angle_min + last * angle_increment);
+  return g;
+}
 
 // Heights that count as obstacles: [eps, robot_height] above the floor (paper: eps = 0.05 m, H).
 struct HeightBand {
@@ -75,22 +87,34 @@ namespace detail {
 
 using hallucinate::two_pi;
 
+// The angles are floats: a 360 degree scan's count * angle_increment may exceed two_pi by its rounding.
 inline bool valid_geometry(const ScanGeometry& g) {
-  return g.beam_count > 0 && std::isfinite(g.angle_min) && std::isfinite(g.angle_increment) &&
-         g.angle_increment > 0 && static_cast<double>(g.beam_count) * g.angle_increment <= two_pi + 1e-9;
+  return g.count > 0 && std::isfinite(g.angle_min) && std::isfinite(g.angle_increment) && g.angle_increment > 0 &&
+         static_cast<double>(g.count) * static_cast<double>(g.angle_increment) <= two_pi * (1.0 + 1e-6);
 }
+
+inline std::size_t beam_count(const ScanGeometry& g) { return g.count > 0 ? static_cast<std::size_t>(g.count) : 0; }
+
+// The errors that more than one function returns.
+inline Status null_pointer() { return Status::error(StatusCode::bad_argument, "null buffer pointer"); }
+inline Status output_too_small() {
+  return Status::error(StatusCode::bad_argument, "output buffer smaller than the beam count");
+}
+inline Status bad_scan_geometry() { return Status::error(StatusCode::bad_scan_geometry, "bad scan geometry"); }
 
 // Beam index for a bearing, or beam_count when the bearing falls outside the scan's field of view.
 inline std::size_t beam_of_bearing(double bearing, const ScanGeometry& g, bool ring) {
-  double rel = bearing - g.angle_min + 0.5 * g.angle_increment;  // shift so that floor() centres bins
+  const double angle_min = g.angle_min, angle_increment = g.angle_increment;
+  const std::size_t n = beam_count(g);
+  double rel = bearing - angle_min + 0.5 * angle_increment;  // shift so that floor() centres bins
   rel = std::fmod(rel, two_pi);
   if (rel < 0) rel += two_pi;
-  const double k = std::floor(rel / g.angle_increment);
+  const double k = std::floor(rel / angle_increment);
   if (ring) {
-    const auto wrapped = static_cast<std::size_t>(k) % g.beam_count;  // last bin wraps onto beam 0
+    const auto wrapped = static_cast<std::size_t>(k) % n;  // last bin wraps onto beam 0
     return wrapped;
   }
-  if (k < 0 || k >= static_cast<double>(g.beam_count)) return g.beam_count;
+  if (k < 0 || k >= static_cast<double>(n)) return n;
   return static_cast<std::size_t>(k);
 }
 
@@ -105,32 +129,33 @@ inline Status project_depth_to_scan(const DepthImage& image, const DepthCamera& 
                                     float* camera_ranges, std::size_t camera_ranges_size,
                                     std::uint32_t* points_per_beam = nullptr,
                                     std::size_t points_per_beam_size = 0) {
-  if (image.depth == nullptr || camera_ranges == nullptr) return Status::null_pointer;
+  if (image.depth == nullptr || camera_ranges == nullptr) return detail::null_pointer();
   if (image.width == 0 || image.height == 0 ||
       (image.row_stride != 0 && image.row_stride < image.width))
-    return Status::bad_image_size;
+    return Status::error(StatusCode::bad_image_size, "bad depth image size or row stride");
   const PinholeIntrinsics& k = camera.intrinsics;
   if (!(k.fx > 0) || !(k.fy > 0) || !std::isfinite(k.fx) || !std::isfinite(k.fy) ||
       !std::isfinite(k.cx) || !std::isfinite(k.cy))
-    return Status::bad_intrinsics;
+    return Status::error(StatusCode::bad_intrinsics, "bad camera intrinsics");
   const CameraMount& m = camera.mount;
   if (!std::isfinite(m.height) || !std::isfinite(m.pitch) || !std::isfinite(m.yaw) ||
       !std::isfinite(m.x) || !std::isfinite(m.y) || std::isnan(camera.limits.min_depth) ||
       std::isnan(camera.limits.max_depth))
-    return Status::bad_camera_pose;
-  if (!detail::valid_geometry(geometry)) return Status::bad_scan_geometry;
-  if (!(band.eps <= band.robot_height) || std::isnan(band.eps)) return Status::bad_height_band;
-  const std::size_t n = geometry.beam_count;
-  if (camera_ranges_size < n) return Status::output_too_small;
-  if (points_per_beam != nullptr && points_per_beam_size < n) return Status::output_too_small;
+    return Status::error(StatusCode::bad_camera_pose, "bad camera mount or depth limits");
+  if (!detail::valid_geometry(geometry)) return detail::bad_scan_geometry();
+  if (!(band.eps <= band.robot_height) || std::isnan(band.eps))
+    return Status::error(StatusCode::bad_height_band, "bad height band (need eps <= robot_height)");
+  const std::size_t n = detail::beam_count(geometry);
+  if (camera_ranges_size < n) return detail::output_too_small();
+  if (points_per_beam != nullptr && points_per_beam_size < n) return detail::output_too_small();
 
   const float no_point = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i = 0; i < n; ++i) {
     camera_ranges[i] = no_point;
     if (points_per_beam != nullptr) points_per_beam[i] = 0;
   }
-  const bool ring = static_cast<double>(n) * geometry.angle_increment >=
-                    detail::two_pi - 0.5 * geometry.angle_increment;
+  const double increment = geometry.angle_increment;
+  const bool ring = static_cast<double>(n) * increment >= detail::two_pi - 0.5 * increment;
   const double cp = std::cos(m.pitch), sp = std::sin(m.pitch);
   const double cyaw = std::cos(m.yaw), syaw = std::sin(m.yaw);
   const std::size_t stride = image.row_stride == 0 ? image.width : image.row_stride;
@@ -159,7 +184,7 @@ inline Status project_depth_to_scan(const DepthImage& image, const DepthCamera& 
       if (points_per_beam != nullptr) ++points_per_beam[beam];
     }
   }
-  return Status::ok;
+  return Status::success();
 }
 
 // One beam of the paper's eq. 2, y = min(x, y_c), extended to the special values a real scan has:
@@ -176,10 +201,10 @@ inline float fuse_beam(float laser, float camera) {
 inline Status fuse_min(const float* laser_ranges, const float* camera_ranges,
                        std::size_t beam_count, float* fused, std::size_t fused_size) {
   if (laser_ranges == nullptr || camera_ranges == nullptr || fused == nullptr)
-    return Status::null_pointer;
-  if (fused_size < beam_count) return Status::output_too_small;
+    return detail::null_pointer();
+  if (fused_size < beam_count) return detail::output_too_small();
   for (std::size_t i = 0; i < beam_count; ++i) fused[i] = fuse_beam(laser_ranges[i], camera_ranges[i]);
-  return Status::ok;
+  return Status::success();
 }
 
 // The whole pipeline for a laser scan and a depth image taken at the same moment:
@@ -190,12 +215,12 @@ inline Status ground_truth_from_depth(const DepthImage& image, const DepthCamera
                                       const float* laser_ranges, std::size_t laser_count,
                                       float* camera_ranges, std::size_t camera_ranges_size,
                                       float* truth, std::size_t truth_size) {
-  if (laser_ranges == nullptr || truth == nullptr) return Status::null_pointer;
-  if (laser_count != geometry.beam_count) return Status::bad_scan_geometry;
+  if (laser_ranges == nullptr || truth == nullptr) return detail::null_pointer();
+  if (laser_count != detail::beam_count(geometry)) return detail::bad_scan_geometry();
   const Status projected =
       project_depth_to_scan(image, camera, geometry, band, camera_ranges, camera_ranges_size);
-  if (projected != Status::ok) return projected;
-  return fuse_min(laser_ranges, camera_ranges, geometry.beam_count, truth, truth_size);
+  if (!projected) return projected;
+  return fuse_min(laser_ranges, camera_ranges, detail::beam_count(geometry), truth, truth_size);
 }
 
 }  // namespace hallucinate::groundtruth

@@ -3,4 +3,4 @@
 #pragma once
 
 #include "hallucinate/groundtruth/depth_projection.hpp"
-#include "hallucinate/groundtruth/status.hpp"
+#include "hallucinate/status.hpp"

@@ -99,7 +99,8 @@ class PairSimulator {
     }
     render_depth(scene_, *camera_, pose, &rng, image_);
     const groundtruth::DepthImage img{image_.data(), camera_->width, camera_->height, 0};
-    const groundtruth::ScanGeometry geo{laser.angle_min(), laser.angle_increment, laser.beams};
+    const groundtruth::ScanGeometry geo =
+        groundtruth::scan_geometry(laser.angle_min(), laser.angle_increment, laser.beams);
     const groundtruth::HeightBand band{truth_.eps, truth_.robot_height};
     camera_ranges_.resize(laser.beams);
     groundtruth::ground_truth_from_depth(img, camera_->model(), geo, band, x, laser.beams, camera_ranges_.data(),
