@@ -33,12 +33,27 @@ class Model {
   // Plans the windows for one laser geometry; process() then maps geometry.count beams.
   virtual Status configure(const scan::ScanGeometry& geometry, const scan::Options& options) = 0;
   virtual scan::Report process(const float* ranges, float* out) = 0;
+  // Up to max_lasers lasers merged into one 360 degree ring (options.ring; scan::Hallucinator's
+  // configure(lasers, count, options)); process_lasers() then maps ranges[l] to out[l], each of
+  // lasers[l].geometry.count beams. A model without it (a test's fake) refuses with bad_argument.
+  static constexpr int max_lasers = 3;
+  virtual Status configure_lasers(const scan::Laser* /*lasers*/, int count, const scan::Options& /*options*/) {
+    return Status::error(StatusCode::bad_argument, "%d lasers given: this model takes one laser", count);
+  }
+  virtual scan::Report process_lasers(const float* const* ranges, float* const* out) { return process(ranges[0], out[0]); }
+  // The model's grid after a successful configure (beam 0's angle, increment, beams, ring); after
+  // process(), the lasers merged on it (scan::Hallucinator's Workspace): the network's input, scaled
+  // to [0, 1] (1: no return), and its blended output [m], grid().beams each. A model without them
+  // (a test's fake) gives an empty grid and nullptr.
+  virtual scan::Grid grid() const { return scan::Grid{0.0, 0.0, 0, false}; }
+  virtual const float* network_input() const { return nullptr; }
+  virtual const float* network_output() const { return nullptr; }
   // The network's own interface on one window of beams() scaled values (no windows, no fusion).
   virtual void infer(const float* scaled_in, float* scaled_out) = 0;
   // A distributional head's per-beam spread [m] and P(obstacle within options.within_distance) after
-  // process(), one per input beam of laser 0; nullptr for a point head.
-  virtual const float* spread() const { return nullptr; }
-  virtual const float* probability_within() const { return nullptr; }
+  // process(), one per input beam of `laser`; nullptr for a point head.
+  virtual const float* spread(int /*laser*/ = 0) const { return nullptr; }
+  virtual const float* probability_within(int /*laser*/ = 0) const { return nullptr; }
 
   // A distributional model's risk level when the caller names none: the weights file's metadata
   // "default_risk" (the level its model card chose on the navigation benchmark), else 0.5, the median.

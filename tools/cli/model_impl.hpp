@@ -15,7 +15,7 @@ template <class S>
 class ModelImpl final : public Model {
  public:
   using Net = Network<S>;
-  using Pipeline = scan::Hallucinator<S, 2048, 1>;
+  using Pipeline = scan::Hallucinator<S, 2048, max_lasers>;  // one laser: the same work, 72 bytes more plan
 
   ModelImpl(ModelShape shape) : shape_(shape), pipeline_(net_) {}
 
@@ -28,14 +28,31 @@ class ModelImpl final : public Model {
     return pipeline_.configure(geometry, options);
   }
   scan::Report process(const float* ranges, float* out) override { return pipeline_.process(ranges, out, *ws_); }
-  void infer(const float* scaled_in, float* scaled_out) override { net_.infer(scaled_in, scaled_out, ws_net_); }
-  const float* spread() const override {
-    if constexpr (Net::distribution) return ws_->spread(0);
-    return nullptr;
+  Status configure_lasers(const scan::Laser* lasers, int count, const scan::Options& options) override {
+    return pipeline_.configure(lasers, count, options);
   }
-  const float* probability_within() const override {
-    if constexpr (Net::distribution) return ws_->probability_within(0);
-    return nullptr;
+  scan::Report process_lasers(const float* const* ranges, float* const* out) override {
+    return pipeline_.process(ranges, out, *ws_);
+  }
+  scan::Grid grid() const override { return pipeline_.configured() ? pipeline_.grid() : Model::grid(); }
+  const float* network_input() const override { return ws_->network_input(); }
+  const float* network_output() const override { return ws_->network_output(); }
+  void infer(const float* scaled_in, float* scaled_out) override { net_.infer(scaled_in, scaled_out, ws_net_); }
+  const float* spread(int laser = 0) const override {
+    if constexpr (Net::distribution) {
+      return ws_->spread(laser);
+    } else {
+      (void)laser;
+      return nullptr;
+    }
+  }
+  const float* probability_within(int laser = 0) const override {
+    if constexpr (Net::distribution) {
+      return ws_->probability_within(laser);
+    } else {
+      (void)laser;
+      return nullptr;
+    }
   }
 
  private:
