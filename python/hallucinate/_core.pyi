@@ -1,6 +1,6 @@
 # Type stubs of the compiled module (tools/python/module.cpp); the docstrings are in the module.
 import os
-from typing import Dict, Iterable, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -47,13 +47,19 @@ class Model:
 def load(path: Union[str, bytes, "os.PathLike[str]"], *, beams: Optional[int] = None, skip: Optional[str] = None,
          gamma: Union[str, int, float, None] = None) -> Model: ...
 
+# One laser's arrays, or (a Hallucinator configured with lasers=[...]) a list of one per laser.
+Ranges = Union[Float32Array, Sequence[Float32Array]]
+Fused = Union[Float32Array, List[Float32Array]]
+
 class Hallucinator:
-    def __init__(self, model: Model, *, angle_min: float, angle_increment: float, count: int, range_min: float,
-                 range_max: float, angle_max: Optional[float] = None, sanitising: str = "rep117",
+    def __init__(self, model: Model, *, angle_min: Optional[float] = None, angle_increment: Optional[float] = None,
+                 count: Optional[int] = None, range_min: Optional[float] = None, range_max: Optional[float] = None,
+                 angle_max: Optional[float] = None, lasers: Optional[Sequence[Any]] = None,
+                 sanitising: str = "rep117",
                  no_return_at: Optional[Iterable[float]] = None, sentinel_tolerance: float = 5e-4,
                  nan: str = "no_return", below_range_min: str = "too_close", fusion: str = "conservative",
                  invalid_beams: str = "keep_input", overlap: int = -1, align_windows: bool = True,
-                 ring: bool = False, ring_start: float = ..., unseen: str = "no_return",
+                 ring: Optional[bool] = None, ring_start: float = ..., unseen: str = "no_return",
                  horizon: float = 0.0, risk: Optional[float] = None, within_distance: float = 0.0) -> None: ...
     @property
     def risk(self) -> float: ...
@@ -75,8 +81,21 @@ class Hallucinator:
     def fusion(self) -> str: ...
     @property
     def nan(self) -> str: ...
-    def _process_belief(self, ranges: Float32Array) -> Tuple[Float32Array, Float32Array, Float32Array, Report]: ...
-    def _process(self, ranges: Float32Array, out: Optional[Float32Array] = None) -> Tuple[Float32Array, Report]: ...
+    @property
+    def ring(self) -> bool: ...
+    @property
+    def grid_beams(self) -> int: ...
+    @property
+    def grid_start(self) -> float: ...
+    @property
+    def grid_increment(self) -> float: ...
+    @property
+    def _several(self) -> bool: ...
+    @property
+    def _lasers(self) -> List[Dict[str, Union[float, int]]]: ...
+    def _process_belief(self, ranges: Ranges) -> Tuple[Fused, Fused, Fused, Report]: ...
+    def _process(self, ranges: Ranges, out: Optional[Ranges] = None) -> Tuple[Fused, Report]: ...
+    def _process_grid(self, ranges: Ranges) -> Tuple[Fused, Float32Array, Float32Array, Report]: ...
 
 carmen_logs: Dict[str, Tuple[float, Tuple[float, ...]]]
 source_weights: str

@@ -47,10 +47,12 @@ class Stubs(unittest.TestCase):
         self.assertTrue(os.path.exists(os.path.join(PACKAGE, "py.typed")))
 
     def test_every_public_callable_has_a_docstring(self):
-        things = [hallucinate, hallucinate.load, hallucinate.Model, hallucinate.Hallucinator, hallucinate.Report]
+        things = [hallucinate, hallucinate.load, hallucinate.Model, hallucinate.Hallucinator, hallucinate.Report,
+                  hallucinate.Laser, hallucinate.Laser.from_scan]
         things += [getattr(hallucinate.Model, n) for n in ("infer", "hallucinate")]
         things += [getattr(hallucinate.Hallucinator, n) for n in ("process", "process_with_report", "from_scan",
-                                                                 "centred")]
+                                                                 "centred", "process_with_belief",
+                                                                 "process_with_grid", "lasers")]
         for t in things:
             with self.subTest(thing=getattr(t, "__name__", t)):
                 self.assertGreater(len(inspect.getdoc(t) or ""), 20)

@@ -2,10 +2,14 @@
 # with the build tree's package first on its path. Skips without the module (no pybind11).
 if(TARGET hallucinate_python AND TARGET hallucinate_cli)
   file(GLOB _hl_py_tests ${CMAKE_CURRENT_LIST_DIR}/test_*.py)
+  # test_lasers.py's reference: several lasers through scan::Hallucinator itself, not cli::Model.
+  add_executable(python_multi_laser_reference ${CMAKE_CURRENT_LIST_DIR}/multi_laser_reference.cpp)
+  target_link_libraries(python_multi_laser_reference PRIVATE hallucinate::hallucinate hallucinate_warnings)
   set(_hl_py_env
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_LIST_DIR}:${PROJECT_SOURCE_DIR}/python"
     "HALLUCINATE_GOLDEN_DIR=${HALLUCINATE_GOLDEN_DIR}"
     "HALLUCINATE_CLI=$<TARGET_FILE:hallucinate_cli>"
+    "HALLUCINATE_MULTI_LASER_REFERENCE=$<TARGET_FILE:python_multi_laser_reference>"
     "HALLUCINATE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "HALLUCINATE_SHARED_DIR=${HALLUCINATE_SHARED_DIR}"
     "PYTHONDONTWRITEBYTECODE=1"

@@ -15,9 +15,11 @@ namespace py = pybind11;
 
 // Rows of `beams` floats, in and out, checked; `result` is the array returned to Python.
 struct Rows {
+  py::object input;  // held for the call: another thread may drop a list's item while the GIL is released
   const float* in = nullptr;
   float* out = nullptr;
   py::ssize_t count = 0;
+  py::ssize_t bytes = 0;  // of `in`, and of `out`
   int ndim = 1;
   py::array result;
 };
@@ -50,10 +52,19 @@ inline py::array checked_array(py::handle x, const char* name, int beams) {
   return a;
 }
 
-// `x` in, `out` (None: a new array) for the result; both [beams] or [scans, beams].
-inline Rows checked_rows(py::handle x, py::handle out, int beams, const char* name) {
+// Whether `bytes_a` bytes at `a` and `bytes_b` at `b` share an address.
+inline bool overlap(const void* a, py::ssize_t bytes_a, const void* b, py::ssize_t bytes_b) {
+  const char* a0 = static_cast<const char*>(a);
+  const char* b0 = static_cast<const char*>(b);
+  return bytes_a > 0 && bytes_b > 0 && a0 < b0 + bytes_b && b0 < a0 + bytes_a;
+}
+
+// `x` in, `out` (None: a new array) for the result; both [beams] or [scans, beams]. Messages call them
+// `name` and `out_name`.
+inline Rows checked_rows(py::handle x, py::handle out, int beams, const std::string& name,
+                         const std::string& out_name = "out") {
   Rows r;
-  py::array in = checked_array(x, name, beams);
+  py::array in = checked_array(x, name.c_str(), beams);
   r.ndim = int(in.ndim());
   r.count = in.ndim() == 1 ? 1 : in.shape(0);
   if (out.is_none()) {
@@ -61,19 +72,17 @@ inline Rows checked_rows(py::handle x, py::handle out, int beams, const char* na
     if (in.ndim() == 2) shape.insert(shape.begin(), r.count);
     r.result = py::array_t<float>(shape);
   } else {
-    py::array o = checked_array(out, "out", beams);
+    py::array o = checked_array(out, out_name.c_str(), beams);
     if (o.ndim() != in.ndim() || (o.ndim() == 2 && o.shape(0) != in.shape(0)))
-      throw py::value_error("out: shape " + shape_text(o) + " differs from " + std::string(name) + "'s " +
-                            shape_text(in));
-    if (!o.writeable()) throw py::value_error("out: array is read-only");
-    const char* a0 = static_cast<const char*>(in.data());
-    const char* o0 = static_cast<const char*>(o.data());
-    const py::ssize_t bytes = in.nbytes();
-    if (a0 != o0 && a0 < o0 + bytes && o0 < a0 + bytes)
-      throw py::value_error("out: overlaps " + std::string(name) + " without being the same array");
+      throw py::value_error(out_name + ": shape " + shape_text(o) + " differs from " + name + "'s " + shape_text(in));
+    if (!o.writeable()) throw py::value_error(out_name + ": array is read-only");
+    if (in.data() != o.data() && overlap(in.data(), in.nbytes(), o.data(), o.nbytes()))
+      throw py::value_error(out_name + ": overlaps " + name + " without being the same array");
     r.result = o;
   }
+  r.input = in;
   r.in = static_cast<const float*>(in.data());
+  r.bytes = in.nbytes();
   r.out = static_cast<float*>(r.result.mutable_data());
   return r;
 }

@@ -19,19 +19,25 @@ struct Weights {
   std::vector<unsigned char> bytes;
   cli::ModelShape shape;
   double max_range = 0;
-  float default_risk = 0.5f;  // the file's metadata default_risk (distributional heads)
 };
 
-// What a scan front end's instances are configured with.
+// What a scan front end's instances are configured with: one laser's geometry (cli::Model::configure,
+// `several` false) or up to cli::Model::max_lasers lasers merged into a ring (configure_lasers).
 struct Setup {
-  scan::ScanGeometry geometry;
+  std::vector<scan::Laser> lasers;
   scan::Options options;
+  bool several = false;
+
+  Status configure(cli::Model& m) const {
+    return several ? m.configure_lasers(lasers.data(), int(lasers.size()), options)
+                   : m.configure(lasers.front().geometry, options);
+  }
 };
 
 class Instances {
  public:
   Instances(std::shared_ptr<const Weights> weights, std::unique_ptr<cli::Model> first, std::optional<Setup> setup)
-      : weights_(std::move(weights)), setup_(std::move(setup)) {
+      : weights_(std::move(weights)), setup_(std::move(setup)), first_(first.get()) {
     idle_.push_back(std::move(first));
   }
 
@@ -66,6 +72,10 @@ class Instances {
   const Weights& weights() const { return *weights_; }
   const std::shared_ptr<const Weights>& shared_weights() const { return weights_; }
   const std::optional<Setup>& setup() const { return setup_; }
+  // The first instance's default risk level: for a Model, what cli::load_model read from the file's
+  // metadata. Every instance the pool makes is given it; nothing writes it after that, so reading it
+  // while another thread uses that instance is no race.
+  float default_risk() const { return first_->default_risk(); }
 
  private:
   std::unique_ptr<cli::Model> make() const {
@@ -74,8 +84,9 @@ class Instances {
     if (!m) throw std::runtime_error("hallucinate: " + error);
     if (Status s = m->load(weights_->bytes.data(), weights_->bytes.size()); !s)
       throw std::runtime_error(std::string("hallucinate: reloading the weights failed: ") + s.message());
+    m->set_default_risk(default_risk());
     if (setup_) {
-      if (Status s = m->configure(setup_->geometry, setup_->options); !s)
+      if (Status s = setup_->configure(*m); !s)
         throw std::runtime_error(std::string("hallucinate: configuring a second instance failed: ") + s.message());
     }
     return m;
@@ -87,6 +98,7 @@ class Instances {
 
   std::shared_ptr<const Weights> weights_;
   std::optional<Setup> setup_;
+  const cli::Model* first_;  // owned by the pool (idle, or leased and coming back) as long as it lives
   std::mutex mutex_;
   std::vector<std::unique_ptr<cli::Model>> idle_;
 };

@@ -6,6 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <iterator>
+#include <limits>
 #include <string>
 
 #include <fcntl.h>
@@ -68,6 +71,8 @@ class Model {
 
   const Weights& weights() const { return pool_->weights(); }
   int beams() const { return weights().shape.beams; }
+  // The weights file's default risk level, as the loaded cli::Model says (cli::load_model reads it).
+  float default_risk() const { return pool_->default_risk(); }
 
   // The network on rows of beams() values: the [0, 1] interface, or metres (x * (1 / s) in, y * s out,
   // the operations of Network::hallucinate).
@@ -143,7 +148,6 @@ Model load(py::object path_like, py::object beams, py::object skip, py::object g
   if (!m) throw py::value_error(error);
   w->shape = m->shape();
   w->max_range = m->max_range();
-  w->default_risk = m->default_risk();
   return Model(std::make_shared<Instances>(w, std::move(m), std::nullopt));
 }
 
@@ -160,6 +164,91 @@ E choose(const std::string& what, const std::string& value, std::initializer_lis
 // A Python number as a float; float()'s own TypeError / ValueError for anything else.
 float number(py::handle v) { return static_cast<float>(double(py::float_(py::reinterpret_borrow<py::object>(v)))); }
 
+std::string type_name(py::handle v) { return py::str(py::type::of(v).attr("__name__")); }
+
+// A geometry field as pybind11 converts a float argument: a number (int, float, numpy scalar; not a
+// str); a TypeError naming the field for anything else.
+double real(py::handle v, const std::string& what) {
+  if (!PyNumber_Check(v.ptr()) || PyUnicode_Check(v.ptr()))
+    throw py::type_error(what + ": expected a number, got " + type_name(v));
+  const double d = PyFloat_AsDouble(v.ptr());
+  if (d == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+  return d;
+}
+
+// An int (or anything with __index__, e.g. numpy.int64); a TypeError naming the field for a float.
+int integer(py::handle v, const std::string& what) {
+  PyObject* index = PyNumber_Index(v.ptr());
+  if (index == nullptr) {
+    PyErr_Clear();
+    throw py::type_error(what + ": expected an int, got " + type_name(v));
+  }
+  py::object owned = py::reinterpret_steal<py::object>(index);
+  int overflow = 0;
+  const long long n = PyLong_AsLongLongAndOverflow(index, &overflow);
+  if (overflow != 0 || n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max())
+    throw py::value_error(what + " = " + std::string(py::str(owned)) + ": out of range");
+  return static_cast<int>(n);
+}
+
+// One laser's geometry from a LaserScan's fields; field(name) gives each, None when not given. `who`
+// starts every message ("Hallucinator: ", "lasers[1]: ").
+template <class Field>
+scan::ScanGeometry geometry_of(Field&& field, const std::string& who, const char* hint) {
+  std::string missing;
+  for (const char* k : {"angle_min", "angle_increment", "count", "range_min", "range_max"})
+    if (field(k).is_none()) missing += (missing.empty() ? "" : ", ") + std::string(k);
+  if (!missing.empty()) throw py::type_error(who + "missing " + missing + hint);
+  scan::ScanGeometry g;
+  g.angle_min = static_cast<float>(real(field("angle_min"), who + "angle_min"));
+  g.angle_increment = static_cast<float>(real(field("angle_increment"), who + "angle_increment"));
+  g.count = integer(field("count"), who + "count");
+  g.range_min = static_cast<float>(real(field("range_min"), who + "range_min"));
+  g.range_max = static_cast<float>(real(field("range_max"), who + "range_max"));
+  const py::object angle_max = field("angle_max");
+  g.angle_max = angle_max.is_none() ? static_cast<float>(g.angle(g.count - 1))
+                                    : static_cast<float>(real(angle_max, who + "angle_max"));
+  return g;
+}
+
+constexpr const char* laser_fields[] = {"angle_min", "angle_increment", "count", "range_min", "range_max",
+                                        "angle_max", "yaw", "x", "y"};
+
+// lasers[l]: a dict of a LaserScan's fields and the mounting yaw, or an object with them as attributes
+// (hallucinate.Laser). x and y are the mounting position: only 0 is served (merged by angle only).
+scan::Laser laser_of(py::handle item, int l) {
+  const std::string who = "lasers[" + std::to_string(l) + "]: ";
+  std::function<py::object(const char*)> field;
+  if (py::isinstance<py::dict>(item)) {
+    const py::dict d = py::reinterpret_borrow<py::dict>(item);
+    for (auto kv : d) {
+      const std::string key = py::str(kv.first);
+      if (std::find_if(std::begin(laser_fields), std::end(laser_fields), [&](const char* f) { return key == f; }) ==
+          std::end(laser_fields))
+        throw py::type_error(who + "unknown field '" + key +
+                             "' (a laser has angle_min, angle_increment, count, range_min, range_max, angle_max, "
+                             "yaw, x, y)");
+    }
+    field = [d](const char* k) { return d.contains(k) ? py::object(d[k]) : py::object(py::none()); };
+  } else {
+    if (!py::hasattr(item, "angle_min") && !py::hasattr(item, "angle_increment"))
+      throw py::type_error(who + "expected a dict of a LaserScan's fields and yaw, or a hallucinate.Laser, got " +
+                           type_name(item));
+    field = [item](const char* k) { return py::hasattr(item, k) ? py::object(item.attr(k)) : py::object(py::none()); };
+  }
+  scan::Laser laser;
+  laser.geometry = geometry_of(field, who, " (a LaserScan's fields)");
+  const py::object yaw = field("yaw"), x = field("x"), y = field("y");
+  laser.yaw = yaw.is_none() ? 0.0 : real(yaw, who + "yaw");
+  const double px = x.is_none() ? 0.0 : real(x, who + "x"), py_ = y.is_none() ? 0.0 : real(y, who + "y");
+  if (px != 0.0 || py_ != 0.0)
+    throw py::value_error(who + "mounted at x = " + std::string(py::str(py::float_(px))) + ", y = " +
+                          std::string(py::str(py::float_(py_))) +
+                          " m: lasers are merged by angle only (their yaw), mounting positions are not supported "
+                          "yet; give x = y = 0 to merge it as if at the robot centre");
+  return laser;
+}
+
 struct ReportCounts {
   int valid = 0, too_far = 0, too_close = 0, invalid = 0, sentinel = 0, closer = 0;
   void add(const scan::Report& r) {
@@ -168,24 +257,39 @@ struct ReportCounts {
   }
 };
 
-// The scan front end for one laser geometry (sector, or a 360 degree ring).
+// The scan front end: one laser's geometry (a sector, or a 360 degree laser's ring), or up to
+// cli::Model::max_lasers lasers merged into one ring (`lasers`).
 class Hallucinator {
  public:
-  Hallucinator(const Model& model, float angle_min, float angle_increment, int count, float range_min,
-               float range_max, py::object angle_max, const std::string& sanitising, py::object no_return_at,
-               float sentinel_tolerance, const std::string& nan, const std::string& below_range_min,
-               const std::string& fusion, const std::string& invalid_beams, int overlap, bool align_windows,
-               bool ring, double ring_start, const std::string& unseen, float horizon, py::object risk_or_none,
-               float within_distance)
+  Hallucinator(const Model& model, py::object angle_min, py::object angle_increment, py::object count,
+               py::object range_min, py::object range_max, py::object angle_max, py::object lasers,
+               const std::string& sanitising, py::object no_return_at, float sentinel_tolerance, const std::string& nan,
+               const std::string& below_range_min, const std::string& fusion, const std::string& invalid_beams,
+               int overlap, bool align_windows, py::object ring, double ring_start, const std::string& unseen,
+               float horizon, py::object risk_or_none, float within_distance)
       : model_(model) {
     Setup setup;
-    scan::ScanGeometry& g = setup.geometry;
-    g.angle_min = angle_min;
-    g.angle_increment = angle_increment;
-    g.count = count;
-    g.range_min = range_min;
-    g.range_max = range_max;
-    g.angle_max = angle_max.is_none() ? static_cast<float>(g.angle(count - 1)) : number(angle_max);
+    setup.several = !lasers.is_none();
+    const py::object single[] = {angle_min, angle_increment, count, range_min, range_max, angle_max};
+    if (setup.several) {
+      for (const py::object& f : single)
+        if (!f.is_none())
+          throw py::type_error("Hallucinator: give one laser's geometry (angle_min, angle_increment, count, range_min, "
+                               "range_max) or lasers=[...], not both");
+      if (!py::isinstance<py::sequence>(lasers) || py::isinstance<py::str>(lasers) || py::isinstance<py::bytes>(lasers))
+        throw py::type_error("lasers: expected a list of lasers (dicts of a LaserScan's fields and yaw, or "
+                             "hallucinate.Laser), got " + type_name(lasers));
+      const py::sequence list = py::reinterpret_borrow<py::sequence>(lasers);
+      for (std::size_t l = 0; l < list.size(); ++l) setup.lasers.push_back(laser_of(list[l], int(l)));
+    } else {
+      const char* names[] = {"angle_min", "angle_increment", "count", "range_min", "range_max", "angle_max"};
+      auto field = [&](const char* k) {
+        for (std::size_t i = 0; i < 6; ++i)
+          if (std::strcmp(names[i], k) == 0) return single[i];
+        return py::object(py::none());
+      };
+      setup.lasers.push_back(scan::Laser{geometry_of(field, "Hallucinator: ", " (a LaserScan's fields), or lasers=[...]"), 0.0});
+    }
     scan::Options& o = setup.options;
     o.sanitising = choose<scan::Sanitising>("sanitising", sanitising,
                                             {{"rep117", scan::Sanitising::rep117()},
@@ -203,11 +307,11 @@ class Hallucinator {
         "invalid_beams", invalid_beams, {{"keep_input", scan::InvalidBeams::keep_input}, {"finite", scan::InvalidBeams::finite}});
     o.overlap = overlap;
     o.align_windows = align_windows;
-    o.ring = ring;
+    o.ring = ring.is_none() ? setup.several : ring.cast<bool>();  // several lasers: a ring unless told otherwise
     o.ring_start = ring_start;
     o.unseen = choose<Reading>("unseen", unseen, {{"no_return", Reading::no_return}, {"too_close", Reading::too_close}});
     o.horizon = horizon;
-    const float risk = risk_or_none.is_none() ? model.weights().default_risk : number(risk_or_none);
+    const float risk = risk_or_none.is_none() ? model.default_risk() : number(risk_or_none);
     o.risk = risk;
     o.within_distance = within_distance;
     if (model.weights().shape.head == HeadKind::point && (risk != 0.5f || within_distance != 0.0f))
@@ -219,52 +323,156 @@ class Hallucinator {
     if (!m) throw py::value_error(error);
     if (Status s = m->load(model.weights().bytes.data(), model.weights().bytes.size()); !s)
       throw std::runtime_error(std::string("hallucinate: reloading the weights failed: ") + s.message());
-    if (Status s = m->configure(setup.geometry, setup.options); !s) throw py::value_error(s.message());
+    m->set_default_risk(model.default_risk());
+    if (Status s = setup.configure(*m); !s) throw py::value_error(s.message());
     pool_ = std::make_shared<Instances>(model.pool()->shared_weights(), std::move(m), setup);
   }
 
-  int count() const { return pool_->setup()->geometry.count; }
-  const scan::ScanGeometry& geometry() const { return pool_->setup()->geometry; }
-  const scan::Options& options() const { return pool_->setup()->options; }
+  const Setup& setup() const { return *pool_->setup(); }
+  int count() const { return setup().lasers.front().geometry.count; }
+  const scan::ScanGeometry& geometry() const { return setup().lasers.front().geometry; }
+  const scan::Options& options() const { return setup().options; }
   const Model& model() const { return model_; }
+  // The grid the lasers are merged on, as an instance of the pipeline planned it.
+  scan::Grid grid() const { return pool_->acquire()->grid(); }
 
+  // ranges (and out) for one laser: an array; for lasers=[...]: a list of one array per laser.
   py::tuple process(py::handle ranges, py::handle out) {
-    Rows r = checked_rows(ranges, out, count(), "ranges");
+    std::vector<Rows> rows = checked(ranges, out);
     ReportCounts total;
     Instances::Lease m = pool_->acquire();
     {
       py::gil_scoped_release unlocked;
-      for (py::ssize_t row = 0; row < r.count; ++row)
-        total.add(m->process(r.in + row * count(), r.out + row * count()));
+      for (py::ssize_t row = 0; row < rows.front().count; ++row) total.add(run(*m, rows, row));
     }
-    return py::make_tuple(r.result, total);
+    return py::make_tuple(results(rows), total);
   }
 
   // A distributional head: the fused ranges, each beam's spread [m] and P(obstacle within
-  // within_distance), all of the input's shape.
+  // within_distance), all of the input's shapes.
   py::tuple process_belief(py::handle ranges) {
     if (model_.weights().shape.head == HeadKind::point)
       throw py::value_error("process_with_belief needs a distributional head; this model has a point head (" +
                             cli::describe(model_.weights().shape) + ")");
-    Rows r = checked_rows(ranges, py::none(), count(), "ranges");
-    py::array_t<float> spread(r.result.request().shape), within(r.result.request().shape);
-    float* sp = spread.mutable_data();
-    float* wi = within.mutable_data();
+    std::vector<Rows> rows = checked(ranges, py::none());
+    std::vector<Rows> spread = alike(rows), within = alike(rows);
     ReportCounts total;
     Instances::Lease m = pool_->acquire();
     {
       py::gil_scoped_release unlocked;
-      const py::ssize_t n = count();
-      for (py::ssize_t row = 0; row < r.count; ++row) {
-        total.add(m->process(r.in + row * n, r.out + row * n));
-        std::copy(m->spread(), m->spread() + n, sp + row * n);
-        std::copy(m->probability_within(), m->probability_within() + n, wi + row * n);
+      for (py::ssize_t row = 0; row < rows.front().count; ++row) {
+        total.add(run(*m, rows, row));
+        for (std::size_t l = 0; l < rows.size(); ++l) {
+          const py::ssize_t n = setup().lasers[l].geometry.count;
+          std::copy(m->spread(int(l)), m->spread(int(l)) + n, spread[l].out + row * n);
+          std::copy(m->probability_within(int(l)), m->probability_within(int(l)) + n, within[l].out + row * n);
+        }
       }
     }
-    return py::make_tuple(r.result, spread, within, total);
+    return py::make_tuple(results(rows), results(spread), results(within), total);
+  }
+
+  // The fused ranges and the lasers merged on the model's grid: the network's input (scaled, 1: no
+  // return) and its blended output [m], [grid beams] or [scans, grid beams] each.
+  py::tuple process_grid(py::handle ranges) {
+    std::vector<Rows> rows = checked(ranges, py::none());
+    ReportCounts total;
+    Instances::Lease m = pool_->acquire();
+    const py::ssize_t beams = m->grid().beams;
+    Rows grid_in = alike(rows.front(), beams), grid_out = alike(rows.front(), beams);
+    {
+      py::gil_scoped_release unlocked;
+      for (py::ssize_t row = 0; row < rows.front().count; ++row) {
+        total.add(run(*m, rows, row));
+        std::copy(m->network_input(), m->network_input() + beams, grid_in.out + row * beams);
+        std::copy(m->network_output(), m->network_output() + beams, grid_out.out + row * beams);
+      }
+    }
+    return py::make_tuple(results(rows), grid_in.result, grid_out.result, total);
   }
 
  private:
+  // The arrays of one call, checked before any work: one Rows per laser, all with the same number of
+  // scans, no output overlapping another laser's input or output.
+  std::vector<Rows> checked(py::handle ranges, py::handle out) const {
+    const Setup& s = setup();
+    if (!s.several) return {checked_rows(ranges, out, count(), "ranges")};
+    const std::size_t n = s.lasers.size();
+    auto list_of = [&](py::handle x, const std::string& name) {
+      if (py::isinstance<py::array>(x) || py::isinstance<py::str>(x) || py::isinstance<py::bytes>(x) ||
+          !py::isinstance<py::sequence>(x))
+        throw py::type_error(name + ": expected a list of " + std::to_string(n) +
+                             " float32 arrays, one per laser, got " + type_name(x));
+      py::sequence seq = py::reinterpret_borrow<py::sequence>(x);
+      if (seq.size() != n)
+        throw py::value_error(name + ": " + std::to_string(seq.size()) + " arrays given; this Hallucinator has " +
+                              std::to_string(n) + " lasers");
+      return seq;
+    };
+    const py::sequence in = list_of(ranges, "ranges");
+    const py::object outs = out.is_none() ? py::object(py::none()) : py::object(list_of(out, "out"));
+    std::vector<Rows> rows;
+    for (std::size_t l = 0; l < n; ++l) {
+      const std::string k = "[" + std::to_string(l) + "]";
+      const py::object o = outs.is_none() ? py::object(py::none()) : py::object(outs[py::int_(l)]);
+      if (!outs.is_none() && o.is_none())
+        throw py::type_error("out" + k + ": expected a numpy.ndarray of float32, got NoneType");
+      rows.push_back(checked_rows(in[l], o, s.lasers[l].geometry.count, "ranges" + k, "out" + k));
+      const Rows& r = rows.back();
+      if (r.ndim != rows.front().ndim || r.count != rows.front().count)
+        throw py::value_error("ranges" + k + ": shape " + shape_text(py::reinterpret_borrow<py::array>(r.input)) +
+                              " but ranges[0] " + shape_text(py::reinterpret_borrow<py::array>(rows.front().input)) +
+                              ": every laser needs the same number of scans");
+    }
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b) {
+        const std::string oa = "out[" + std::to_string(a) + "]";
+        if (a != b && overlap(rows[a].out, rows[a].bytes, rows[b].in, rows[b].bytes))
+          throw py::value_error(oa + ": overlaps ranges[" + std::to_string(b) + "], another laser's input");
+        if (a < b && overlap(rows[a].out, rows[a].bytes, rows[b].out, rows[b].bytes))
+          throw py::value_error(oa + ": overlaps out[" + std::to_string(b) + "]");
+      }
+    return rows;
+  }
+
+  // One scan (row `row` of every laser's arrays) through an instance; no Python object is touched.
+  scan::Report run(cli::Model& m, const std::vector<Rows>& rows, py::ssize_t row) const {
+    const Setup& s = setup();
+    if (!s.several) return m.process(rows[0].in + row * count(), rows[0].out + row * count());
+    const float* in[cli::Model::max_lasers];
+    float* out[cli::Model::max_lasers];
+    for (std::size_t l = 0; l < rows.size() && l < std::size_t(cli::Model::max_lasers); ++l) {
+      const py::ssize_t n = s.lasers[l].geometry.count;
+      in[l] = rows[l].in + row * n;
+      out[l] = rows[l].out + row * n;
+    }
+    return m.process_lasers(in, out);
+  }
+
+  // A new float32 array of `r`'s scans and `beams` beams.
+  static Rows alike(const Rows& r, py::ssize_t beams) {
+    Rows a;
+    std::vector<py::ssize_t> shape{beams};
+    if (r.ndim == 2) shape.insert(shape.begin(), r.count);
+    a.result = py::array_t<float>(shape);
+    a.out = static_cast<float*>(a.result.mutable_data());
+    a.count = r.count;
+    a.ndim = r.ndim;
+    return a;
+  }
+  std::vector<Rows> alike(const std::vector<Rows>& rows) const {
+    std::vector<Rows> a;
+    for (std::size_t l = 0; l < rows.size(); ++l) a.push_back(alike(rows[l], setup().lasers[l].geometry.count));
+    return a;
+  }
+  // What Python gets: the array for one laser, a list of them for lasers=[...].
+  py::object results(const std::vector<Rows>& rows) const {
+    if (!setup().several) return rows.front().result;
+    py::list list;
+    for (const Rows& r : rows) list.append(r.result);
+    return std::move(list);
+  }
+
   Model model_;
   std::shared_ptr<Instances> pool_;
 };
@@ -311,7 +519,7 @@ PYBIND11_MODULE(_core, m) {
                              "'point' (one range per beam), 'laplace' or 'laplace_mixture' (a belief per beam)")
       .def_property_readonly("components", [](const Model& x) { return x.weights().shape.components; },
                              "the belief's Laplace components per beam (1 for point and laplace)")
-      .def_property_readonly("default_risk", [](const Model& x) { return x.weights().default_risk; },
+      .def_property_readonly("default_risk", &Model::default_risk,
                              "the risk level a Hallucinator uses when given none: the file's metadata\n"
                              "default_risk (chosen on the navigation benchmark), else 0.5 (the median)")
       .def("infer", [](Model& x, py::handle scaled, py::handle out) { return x.run(scaled, out, false, "scaled"); },
@@ -337,21 +545,23 @@ PYBIND11_MODULE(_core, m) {
         "Raises OSError if the file cannot be read, ValueError if it is not weights the CLI accepts.");
 
   py::class_<Hallucinator>(m, "Hallucinator",
-                           "The LaserScan front end for one laser geometry: sanitising, resampling to the model's\n"
-                           "0.5 deg, blended windows, fusion. process() maps `count` ranges to `count` ranges of\n"
-                           "the same angles. Raises ValueError for a geometry or option it cannot serve.")
-      .def(py::init<const Model&, float, float, int, float, float, py::object, const std::string&, py::object, float,
-                    const std::string&, const std::string&, const std::string&, const std::string&, int, bool, bool,
-                    double, const std::string&, float, py::object, float>(),
-           py::arg("model"), py::kw_only(), py::arg("angle_min"), py::arg("angle_increment"), py::arg("count"),
-           py::arg("range_min"), py::arg("range_max"), py::arg("angle_max") = py::none(),
+                           "The LaserScan front end for one laser geometry, or for up to 3 lasers merged into one\n"
+                           "360 deg ring (lasers=[...]): sanitising, resampling to the model's 0.5 deg, blended\n"
+                           "windows, fusion. process() maps each laser's ranges to ranges of the same angles.\n"
+                           "Raises ValueError for a geometry or option it cannot serve.")
+      .def(py::init<const Model&, py::object, py::object, py::object, py::object, py::object, py::object, py::object,
+                    const std::string&, py::object, float, const std::string&, const std::string&, const std::string&,
+                    const std::string&, int, bool, py::object, double, const std::string&, float, py::object, float>(),
+           py::arg("model"), py::kw_only(), py::arg("angle_min") = py::none(), py::arg("angle_increment") = py::none(),
+           py::arg("count") = py::none(), py::arg("range_min") = py::none(), py::arg("range_max") = py::none(),
+           py::arg("angle_max") = py::none(), py::arg("lasers") = py::none(),
            py::arg("sanitising") = "rep117", py::arg("no_return_at") = py::none(),
            py::arg("sentinel_tolerance") = 5e-4f, py::arg("nan") = "no_return", py::arg("below_range_min") = "too_close",
            py::arg("fusion") = "conservative", py::arg("invalid_beams") = "keep_input", py::arg("overlap") = -1,
-           py::arg("align_windows") = true, py::arg("ring") = false, py::arg("ring_start") = -M_PI,
+           py::arg("align_windows") = true, py::arg("ring") = py::none(), py::arg("ring_start") = -M_PI,
            py::arg("unseen") = "no_return", py::arg("horizon") = 0.0f, py::arg("risk") = py::none(),
            py::arg("within_distance") = 0.0f)
-      .def_property_readonly("count", &Hallucinator::count, "beams per scan, in and out")
+      .def_property_readonly("count", &Hallucinator::count, "beams per scan, in and out (of the first laser)")
       .def_property_readonly("model", &Hallucinator::model)
       .def_property_readonly("angle_min", [](const Hallucinator& h) { return h.geometry().angle_min; })
       .def_property_readonly("angle_max", [](const Hallucinator& h) { return h.geometry().angle_max; })
@@ -362,8 +572,28 @@ PYBIND11_MODULE(_core, m) {
         return h.options().fusion == hallucinate::scan::Fusion::raw ? "raw" : "conservative"; })
       .def_property_readonly("nan", [](const Hallucinator& h) { return reading_name(h.options().sanitising.nan); })
       .def_property_readonly("risk", [](const Hallucinator& h) { return h.options().risk; })
+      .def_property_readonly("ring", [](const Hallucinator& h) { return h.options().ring; },
+                             "whether the beams are merged into a 360 deg ring that wraps round")
+      .def_property_readonly("grid_beams", [](const Hallucinator& h) { return h.grid().beams; },
+                             "beams of the model's grid the lasers are merged on (720 for a ring at 0.5 deg)")
+      .def_property_readonly("grid_start", [](const Hallucinator& h) { return h.grid().start; },
+                             "[rad] robot-frame angle of grid beam 0 (ring_start for a ring)")
+      .def_property_readonly("grid_increment", [](const Hallucinator& h) { return h.grid().increment; },
+                             "[rad] between grid beams: the model's training resolution")
+      .def_property_readonly("_several", [](const Hallucinator& h) { return h.setup().several; })
+      .def_property_readonly("_lasers", [](const Hallucinator& h) {
+        py::list list;
+        for (const hallucinate::scan::Laser& l : h.setup().lasers) {
+          const ScanGeometry& g = l.geometry;
+          list.append(py::dict(py::arg("angle_min") = g.angle_min, py::arg("angle_increment") = g.angle_increment,
+                               py::arg("count") = g.count, py::arg("range_min") = g.range_min,
+                               py::arg("range_max") = g.range_max, py::arg("angle_max") = g.angle_max,
+                               py::arg("yaw") = l.yaw));
+        }
+        return list; })
       .def("_process", &Hallucinator::process, py::arg("ranges"), py::arg("out") = py::none())
-      .def("_process_belief", &Hallucinator::process_belief, py::arg("ranges"));
+      .def("_process_belief", &Hallucinator::process_belief, py::arg("ranges"))
+      .def("_process_grid", &Hallucinator::process_grid, py::arg("ranges"));
 
   py::dict logs;
   for (const auto& log : hallucinate::formats::carmen_logs) {
