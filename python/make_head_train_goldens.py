@@ -8,6 +8,14 @@ for float64 and float32:
     mixture2_add_g2      mixture of 2 Laplace (6 channels), negative log-likelihood
     pinball_add_g2_q0.2  point head, pinball loss at level 0.2
     pinball_none_g1_2_q0.9  point head, no skip, gamma 1/2, pinball at level 0.9
+    masked_rmsle_add_g2     point head, RMSLE, with a label mask
+    masked_mixture2_add_g2  mixture of 2 Laplace, NLL, with a label mask
+    masked_pinball_add_g2_q0.2  point head, pinball at 0.2, with a label mask
+
+A label mask (include/hallucinate/train/dataset.hpp) marks beams without ground truth (a depth camera
+never saw them); their target is NaN in the batches file, they add nothing to the loss, and the loss is
+the mean over the labelled beams. Each scan of a masked batch is labelled on one run of beams, as a
+camera's field of view labels a scan; one scan in eight has no labelled beam at all.
 
 The heads are written out here from include/hallucinate/head.hpp's formulas (last layer's channels: K
 locations clamp(v, 0, 1)^gamma, K scales min_scale + softplus(v), K weight logits -> softmax), on the
@@ -29,11 +37,14 @@ from make_train_goldens import BATCH, DTYPES, STEPS, scenes, start  # noqa: E402
 
 MIN_SCALE = 1.0 / 4096.0  # head.hpp's min_scale
 
-# name, skip, gamma, head components (0: point head), pinball level (None: nll)
-CONFIGS = [("laplace_add_g2", "add", Fraction(2), 1, None),
-           ("mixture2_add_g2", "add", Fraction(2), 2, None),
-           ("pinball_add_g2_q0.2", "add", Fraction(2), 0, 0.2),
-           ("pinball_none_g1_2_q0.9", "none", Fraction(1, 2), 0, 0.9)]
+# name, skip, gamma, head components (0: point head), pinball level (None: nll; "rmsle"), masked
+CONFIGS = [("laplace_add_g2", "add", Fraction(2), 1, None, False),
+           ("mixture2_add_g2", "add", Fraction(2), 2, None, False),
+           ("pinball_add_g2_q0.2", "add", Fraction(2), 0, 0.2, False),
+           ("pinball_none_g1_2_q0.9", "none", Fraction(1, 2), 0, 0.9, False),
+           ("masked_rmsle_add_g2", "add", Fraction(2), 0, "rmsle", True),
+           ("masked_mixture2_add_g2", "add", Fraction(2), 2, None, True),
+           ("masked_pinball_add_g2_q0.2", "add", Fraction(2), 0, 0.2, True)]
 
 
 def channels_of(components):
@@ -82,21 +93,48 @@ def softplus(s):
     return torch.clamp(s, min=0.0) + torch.log1p(torch.exp(-torch.abs(s)))
 
 
+def masked_mean(per_beam, labelled):
+    """The mean over the labelled beams (the plain mean when every beam is labelled)."""
+    if bool(labelled.all()):
+        return per_beam.mean()
+    return torch.where(labelled, per_beam, torch.zeros_like(per_beam)).sum() / labelled.sum()
+
+
 def loss_of(model, x, y, gamma, components, q):
+    labelled = ~torch.isnan(y)
+    y = torch.where(labelled, y, torch.zeros_like(y))  # no NaN reaches the graph
     v = raw(model, x)
     if components == 0:
         yhat = location(v[:, 0], gamma)
+        if q == "rmsle":
+            d = torch.log(yhat + 1) - torch.log(y + 1)
+            return torch.sqrt(masked_mean(d * d, labelled))
         d = y - yhat
-        return torch.where(d >= 0, q * d, (q - 1) * d).mean()
+        return masked_mean(torch.where(d >= 0, q * d, (q - 1) * d), labelled)
     k = components
     mu = location(v[:, :k], gamma)
     b = MIN_SCALE + softplus(v[:, k:2 * k])
     yk = y.unsqueeze(1)
     if k == 1:
-        return (torch.log(2 * b) + torch.abs(yk - mu) / b).mean()
+        return masked_mean((torch.log(2 * b) + torch.abs(yk - mu) / b).sum(dim=1), labelled)
     logw = torch.log_softmax(v[:, 2 * k:3 * k], dim=1)
     a = logw - torch.log(2 * b) - torch.abs(yk - mu) / b
-    return (-torch.logsumexp(a, dim=1)).mean()
+    return masked_mean(-torch.logsumexp(a, dim=1), labelled)
+
+
+def mask_labels(gen, y):
+    """Each scan labelled on one run of beams (a camera's view); one scan in eight on none."""
+    count, beams = y.shape
+    y = y.clone()
+    for s in range(count):
+        if s % 8 == 7:
+            y[s] = float("nan")
+            continue
+        width = int(torch.randint(beams // 4, beams // 2 + 1, (1,), generator=gen))
+        first = int(torch.randint(0, beams - width + 1, (1,), generator=gen))
+        y[s, :first] = float("nan")
+        y[s, first + width:] = float("nan")
+    return y
 
 
 def start_head(model, gen, components):
@@ -121,13 +159,15 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     torch.set_num_threads(1)
     seed = 40
-    for name0, skip, gamma, components, q in CONFIGS:
+    for name0, skip, gamma, components, q, masked in CONFIGS:
         seed += 1
         gen = torch.Generator().manual_seed(seed)
         torch.manual_seed(seed)
         base = build(skip, gamma, components).double()
         start_head(base, gen, components)
         xs, ys = zip(*(scenes(gen, BATCH, base.beams) for _ in range(STEPS)))
+        if masked:
+            ys = tuple(mask_labels(gen, y) for y in ys)
         for dname, dtype in DTYPES.items():
             name = f"{name0}_{dname}"
             model = build(skip, gamma, components).to(dtype)

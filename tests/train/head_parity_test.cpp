@@ -1,6 +1,7 @@
 // The losses beyond RMSLE against PyTorch (goldens from python/make_head_train_goldens.py), with the
 // checks and tolerances of train_parity_test (parity.hpp): the Laplace and the 2-component mixture
-// heads by negative log-likelihood, and the point head by the pinball loss at two levels.
+// heads by negative log-likelihood, and the point head by the pinball loss at two levels; each with a
+// label mask too.
 #include "parity.hpp"
 
 namespace {
@@ -33,6 +34,17 @@ TEST_CASE("point head, pinball at 0.2: gradients and Adam steps match PyTorch") 
 }
 TEST_CASE("point head without skips, gamma 1/2, pinball at 0.9: gradients and Adam steps match PyTorch") {
   all_checks<std::ratio<1, 2>, Skip::none>("pinball_none_g1_2_q0.9", pinball(0.9));
+}
+// A label mask (NaN targets: beams a depth camera never saw) leaves them out of the loss, which is the
+// mean over the labelled beams; every gradient and Adam step as PyTorch's masked mean gives them.
+TEST_CASE("label mask, point head, RMSLE: gradients and Adam steps match PyTorch's masked mean") {
+  all_checks<std::ratio<2>>("masked_rmsle_add_g2", {train::LossKind::rmsle, 0.5});
+}
+TEST_CASE("label mask, mixture of 2 Laplace, NLL: gradients and Adam steps match PyTorch's masked mean") {
+  all_checks<LaplaceMixtureHead<2, std::ratio<2>>>("masked_mixture2_add_g2", nll());
+}
+TEST_CASE("label mask, point head, pinball at 0.2: gradients and Adam steps match PyTorch's masked mean") {
+  all_checks<std::ratio<2>>("masked_pinball_add_g2_q0.2", pinball(0.2));
 }
 TEST_CASE("the automatic loss is the head's own; a loss the head cannot use is refused") {
   CHECK(train::resolve_loss<PointHead<>>({}).kind == train::LossKind::rmsle);

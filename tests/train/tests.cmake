@@ -41,6 +41,8 @@ endif()
 
 hallucinate_test(train_data_test train/data_test.cpp)
 add_dependencies(train_data_test hallucinate_train_goldens)
+hallucinate_test(train_label_mask_test train/label_mask_test.cpp)
+add_dependencies(train_label_mask_test hallucinate_train_goldens)  # its temporary files live in the golden folder
 
 # The programs end to end (tiny synthetic dataset): PyTorch loads what hallucinate-train writes and
 # agrees with hallucinate-eval; same seed, same bytes; resume equals an uninterrupted run; bad input

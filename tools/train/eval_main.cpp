@@ -18,9 +18,10 @@ using namespace hallucinate;
 using cli::Failure;
 
 const char* usage =
-    "usage: hallucinate-eval --weights FILE (--data DIR [--split NAME]... | --x F --y F) [--threads 2]\n"
+    "usage: hallucinate-eval --weights FILE (--data DIR [--split NAME]... | --x F --y F [--mask F]) [--threads 2]\n"
     "         [--calibration FILE.csv]\n"
-    "--data DIR reads DIR/NAME_{x,y}.npy for each --split (default: test). One line per split:\n"
+    "--data DIR reads DIR/NAME_{x,y}.npy for each --split (default: test), and DIR/NAME_mask.npy if there\n"
+    "is one (a label mask: only beams marked 1 are scored). One line per split:\n"
     "  split NAME samples N rmsle R baseline_rmsle B\n"
     "a laplace/mixture model adds ' nll L' (R: its median's) and lines\n"
     "  calibration NAME a A all F hidden F near_hidden F      (a in 0.01 0.05 0.1 0.5)\n"
@@ -41,18 +42,25 @@ int run(int argc, char** argv) {
     std::fputs(usage, stdout);
     return 0;
   }
-  cli::Args a(argc, argv, {"--weights", "--data", "--x", "--y", "--threads", "--calibration"}, {}, {"--split"});
+  cli::Args a(argc, argv, {"--weights", "--data", "--x", "--y", "--mask", "--threads", "--calibration"}, {}, {"--split"});
   const std::string weights = a.get("--weights");
   if (weights.empty()) throw Failure("--weights FILE is required", 2);
-  std::vector<std::pair<std::string, std::pair<std::string, std::string>>> sets;
+  struct Files {
+    std::string x, y, mask;
+  };
+  std::vector<std::pair<std::string, Files>> sets;
   if (a.has("--data")) {
     if (a.has("--x") || a.has("--y")) throw Failure("give --data or --x/--y, not both", 2);
     auto splits = a.all("--split");
     if (splits.empty()) splits.push_back("test");
-    for (const auto& s : splits) sets.push_back({s, {a.get("--data") + "/" + s + "_x.npy", a.get("--data") + "/" + s + "_y.npy"}});
+    if (a.has("--mask")) throw Failure("--mask goes with --x/--y; with --data a split's mask is DIR/NAME_mask.npy", 2);
+    for (const auto& s : splits) {
+      const std::string stem = a.get("--data") + "/" + s;
+      sets.push_back({s, {stem + "_x.npy", stem + "_y.npy", cli::file_exists(stem + "_mask.npy") ? stem + "_mask.npy" : ""}});
+    }
   } else {
     if (!a.has("--x") || !a.has("--y")) throw Failure("no data: give --data DIR or --x and --y", 2);
-    sets.push_back({"given", {a.get("--x"), a.get("--y")}});
+    sets.push_back({"given", {a.get("--x"), a.get("--y"), a.get("--mask")}});
   }
   const int threads = static_cast<int>(a.integer("--threads", 2, 1, 256));
 
@@ -104,9 +112,11 @@ int run(int argc, char** argv) {
     if (const Status s = io::load_safetensors(bytes.data(), bytes.size(), *net); !s) throw Failure(weights + ": " + s.message());
     for (const auto& [name, files] : sets) {
       train::Dataset<float> d;
-      if (const Status s = train::load_dataset(files.first, files.second, max_range, d); !s) throw Failure(s.message());
+      Status s = train::load_dataset(files.x, files.y, max_range, d);
+      if (s && !files.mask.empty()) s = train::apply_label_mask(files.mask, d);
+      if (!s) throw Failure(s.message());
       if (d.beams != S::beams)
-        throw Failure(files.first + " has " + std::to_string(d.beams) + " beams; the network takes " + std::to_string(S::beams));
+        throw Failure(files.x + " has " + std::to_string(d.beams) + " beams; the network takes " + std::to_string(S::beams));
       const train::Score sc = train::evaluate(*net, d, threads);
       std::printf("split %s samples %d rmsle %.6f baseline_rmsle %.6f", name.c_str(), sc.samples, sc.rmsle, sc.baseline);
       if constexpr (is_distribution_head<typename S::head>) {

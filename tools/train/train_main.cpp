@@ -20,8 +20,11 @@ const char* usage =
     "         [--noise 0.02 (metres, 0 = none)] [--no-flip] [--seed 0] [--threads 2] [--patience 0]\n"
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
     "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|pinball] [--quantile Q]\n"
+    "         [--train-mask F] [--val-mask F]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
-    "allowed; y: ground truth in metres). With validation data OUT holds the best epoch by validation\n"
+    "allowed; y: ground truth in metres) and DIR/{train,val}_mask.npy. A label mask (same shape, 1 = the\n"
+    "beam has ground truth, 0 = it has none, e.g. a depth camera never saw it) keeps unlabelled beams out\n"
+    "of the loss and the validation figures. With validation data OUT holds the best epoch by validation\n"
     "RMSLE; --patience P stops after P epochs without improvement. --resume continues from the checkpoint.\n"
     "--head laplace|mixture2: a per-beam belief (skip add, gamma 2), trained by nll (the default there); the\n"
     "point head trains by rmsle (default) or by pinball at level Q (its output: a range the truth is nearer\n"
@@ -30,7 +33,7 @@ const char* usage =
     "levels, channels 16,32,64,128,256), trained from scratch.\n";
 
 struct Settings {
-  std::string train_x, train_y, val_x, val_y, out, checkpoint, init, data, skip, gamma, head;
+  std::string train_x, train_y, val_x, val_y, train_mask, val_mask, out, checkpoint, init, data, skip, gamma, head;
   int epochs = 2000, patience = 0;
   bool resume = false, quiet = false;
   double max_range = 30.0;
@@ -47,9 +50,10 @@ std::string quantile_text(const Settings& st) { return fmt(st.options.loss.quant
 // The checkpoint's best validation figure (of the trained loss).
 std::string best_key(const Settings& st) { return std::string("best_val_") + train::loss_name(st.options.loss.kind); }
 
-train::Dataset<float> load(const std::string& x, const std::string& y, double max_range) {
+train::Dataset<float> load(const std::string& x, const std::string& y, const std::string& mask, double max_range) {
   train::Dataset<float> d;
-  const Status s = train::load_dataset(x, y, max_range, d);
+  Status s = train::load_dataset(x, y, max_range, d);
+  if (s && !mask.empty()) s = train::apply_label_mask(mask, d);
   if (!s) throw Failure(s.message());
   return d;
 }
@@ -156,6 +160,7 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
   meta["lr"] = fmt(st.options.lr, "%g");
   meta["threads"] = std::to_string(st.options.threads);
   if (!st.init.empty()) meta["init"] = st.init;
+  if (!st.train_mask.empty()) meta["label_mask"] = st.train_mask;
   if (st.options.loss.kind != train::LossKind::rmsle) meta["loss"] = train::loss_name(st.options.loss.kind);
   if (st.options.loss.kind == train::LossKind::pinball) meta["quantile"] = quantile_text(st);
   const bool by_rmsle = st.options.loss.kind == train::LossKind::rmsle;
@@ -233,7 +238,7 @@ int run(int argc, char** argv) {
   cli::Args a(argc, argv,
               {"--data", "--train-x", "--train-y", "--val-x", "--val-y", "--out", "--epochs", "--batch", "--lr", "--skip",
                "--gamma", "--noise", "--seed", "--threads", "--patience", "--checkpoint", "--init", "--max-range", "--head",
-               "--loss", "--quantile"},
+               "--loss", "--quantile", "--train-mask", "--val-mask"},
               {"--no-flip", "--resume", "--quiet"});
   Settings st;
   st.data = a.get("--data");
@@ -245,6 +250,8 @@ int run(int argc, char** argv) {
       st.val_x = st.data + "/val_x.npy";
       st.val_y = st.data + "/val_y.npy";
     }
+    if (cli::file_exists(st.data + "/train_mask.npy")) st.train_mask = st.data + "/train_mask.npy";
+    if (!st.val_x.empty() && cli::file_exists(st.data + "/val_mask.npy")) st.val_mask = st.data + "/val_mask.npy";
   } else {
     st.train_x = a.get("--train-x");
     st.train_y = a.get("--train-y");
@@ -254,6 +261,11 @@ int run(int argc, char** argv) {
   if (a.has("--val-x")) {
     st.val_x = a.get("--val-x");
     st.val_y = a.get("--val-y");
+  }
+  if (a.has("--train-mask")) st.train_mask = a.get("--train-mask");
+  if (a.has("--val-mask")) {
+    if (st.val_x.empty()) throw Failure("--val-mask needs validation data (--val-x/--val-y or DIR/val_x.npy)", 2);
+    st.val_mask = a.get("--val-mask");
   }
   st.out = a.get("--out");
   if (st.out.empty()) throw Failure("--out FILE is required", 2);
@@ -297,14 +309,21 @@ int run(int argc, char** argv) {
   st.options.augmentation.max_range = st.max_range;
   if (st.options.augmentation.noise_metres < 0) throw Failure("--noise must be >= 0 (metres)", 2);
 
-  const auto data = load(st.train_x, st.train_y, st.max_range);
+  const auto data = load(st.train_x, st.train_y, st.train_mask, st.max_range);
   std::unique_ptr<train::Dataset<float>> val;
   if (!st.val_x.empty()) {
-    val = std::make_unique<train::Dataset<float>>(load(st.val_x, st.val_y, st.max_range));
+    val = std::make_unique<train::Dataset<float>>(load(st.val_x, st.val_y, st.val_mask, st.max_range));
     if (val->beams != data.beams)
       throw Failure("validation scans have " + std::to_string(val->beams) + " beams, training scans " +
                     std::to_string(data.beams));
   }
+  if (!st.train_mask.empty() && train::labelled_beams(data) == 0) throw Failure(st.train_mask + ": no beam is labelled");
+  if (!st.quiet && !st.train_mask.empty())
+    std::printf("label mask: %.1f %% of the training beams labelled%s\n",
+                100.0 * double(train::labelled_beams(data)) / double(data.y.size()),
+                val && !st.val_mask.empty()
+                    ? (", " + fmt(100.0 * double(train::labelled_beams(*val)) / double(val->y.size()), "%.1f") + " % of the validation beams").c_str()
+                    : "");
   if (!st.quiet)
     std::printf("training on %d pairs x %d beams%s; %sskip %s, gamma %s, noise %g m, flip %s, batch %d, %d threads, seed %llu\n",
                 data.count, data.beams, val ? (", validating on " + std::to_string(val->count)).c_str() : "",

@@ -4,6 +4,10 @@
 // meeting point: each thread sums its samples, the sums are combined in thread order, and every
 // thread continues with identical statistics. Gradients are summed in thread order too, so a run is
 // bit-for-bit repeatable for a given thread count.
+//
+// A target that is NaN marks an unlabelled beam (dataset.hpp's label mask: a beam the depth camera
+// never saw): it adds nothing to the loss and nothing to any gradient, and the loss is the mean over
+// the labelled beams only. With every beam labelled the arithmetic is the one of the plain mean.
 #pragma once
 
 #include <algorithm>
@@ -73,7 +77,8 @@ class Backprop {
     for_each_layer<S>([&](auto li) { transpose<decltype(li)::value>(); });
   }
 
-  // Forward and backward on x, y [batch][beams] (scaled, y the target): returns the batch loss.
+  // Forward and backward on x, y [batch][beams] (scaled, y the target, NaN = unlabelled): returns the
+  // batch loss (0 for a batch without one labelled beam, whose gradient is 0 too).
   // Afterwards gradient() holds d loss / d parameter (trainer layout) and the running statistics
   // have moved one step, as PyTorch's forward in train mode moves them.
   double forward_backward(const T* x, const T* y, int batch) {
@@ -102,6 +107,8 @@ class Backprop {
   // rmsle; NaN for a mixture).
   double rmsle() const noexcept { return rmsle_; }
   const Loss& loss() const noexcept { return objective_; }
+  // The last batch's labelled beams (batch * beams when no target was NaN).
+  double labelled() const noexcept { return labelled_; }
 
  private:
   // Reduction slots: per layer mean, variance, sum dh, sum dh * xhat; then the loss.
@@ -313,7 +320,7 @@ class Backprop {
     constexpr int l = L - 1;
     const Stats& st = w.stats[l];
     double* s = slot(t, 4 * L);
-    double sum = 0.0;
+    double sum = 0.0, count = 0.0;
     for (int b = 0; b < w.count; ++b)
       for (int r = 0; r < beams; ++r) {
         const T h = w.z[l].row(b, r)[0] * st.scale[0] + st.shift[0];
@@ -322,15 +329,22 @@ class Backprop {
         const T yhat = gamma_power<typename S::gamma>(c);
         const std::size_t i = static_cast<std::size_t>(b) * beams + r;
         w.yhat[i] = yhat;
+        if (std::isnan(w.target[i])) {  // unlabelled: no error, so no gradient
+          w.log_error[i] = T(0);
+          continue;
+        }
         const T d = std::log(yhat + T(1)) - std::log(w.target[i] + T(1));
         w.log_error[i] = d;
         sum += static_cast<double>(d) * d;
+        ++count;
       }
     s[0] = sum;
+    s[1] = count;
     pool_.barrier(t);
-    double total = 0.0;
-    combine(4 * L, 1, &total);
-    loss_ = std::sqrt(total / (static_cast<double>(batch_) * beams));
+    double total[2] = {0.0, 0.0};
+    combine(4 * L, 2, total);
+    labelled_ = total[1];
+    loss_ = labelled_ > 0.0 ? std::sqrt(total[0] / labelled_) : 0.0;
     rmsle_ = loss_;
   }
 
@@ -345,13 +359,15 @@ class Backprop {
   // point output or of a single Laplace's median, for the logs.
   void head_loss(Work& w, int t) {
     double* s = slot(t, 4 * L);
-    double sum = 0.0, squared = 0.0;
+    double sum = 0.0, squared = 0.0, count = 0.0;
     const T q = static_cast<T>(objective_.quantile);
     for (int b = 0; b < w.count; ++b)
       for (int r = 0; r < beams; ++r) {
+        const T y = w.target[static_cast<std::size_t>(b) * beams + r];
+        if (std::isnan(y)) continue;  // unlabelled
+        ++count;
         T h[head_channels];
         head_inputs(w, b, r, h);
-        const T y = w.target[static_cast<std::size_t>(b) * beams + r];
         T yhat;
         if constexpr (distribution) {
           sum += static_cast<double>(beam_nll<head_type>(h, y, T(1), static_cast<T*>(nullptr)));
@@ -372,20 +388,26 @@ class Backprop {
       }
     s[0] = sum;
     s[1] = squared;
+    s[2] = count;
     pool_.barrier(t);
-    double total[2] = {0.0, 0.0};
-    combine(4 * L, 2, total);
-    const double n = static_cast<double>(batch_) * beams;
-    loss_ = total[0] / n;
-    rmsle_ = distribution && head_type::components > 1 ? NAN : std::sqrt(total[1] / n);
+    double total[3] = {0.0, 0.0, 0.0};
+    combine(4 * L, 3, total);
+    labelled_ = total[2];
+    const double n = labelled_;
+    loss_ = n > 0.0 ? total[0] / n : 0.0;
+    rmsle_ = distribution && head_type::components > 1 ? NAN : n > 0.0 ? std::sqrt(total[1] / n) : 0.0;
   }
 
   // d loss / d h for every head channel of beam r (pinball, nll), before the BatchNorm backward.
   void head_loss_gradient(const Work& w, int b, int r, T* dh) const noexcept {
+    const T y = w.target[static_cast<std::size_t>(b) * beams + r];
+    if (std::isnan(y)) {  // unlabelled: teaches nothing
+      for (int c = 0; c < head_channels; ++c) dh[c] = T(0);
+      return;
+    }
     T h[head_channels];
     head_inputs(w, b, r, h);
-    const T unit = static_cast<T>(1.0 / (static_cast<double>(batch_) * beams));
-    const T y = w.target[static_cast<std::size_t>(b) * beams + r];
+    const T unit = static_cast<T>(1.0 / labelled_);
     if constexpr (distribution) {
       beam_nll<head_type>(h, y, unit, dh);
     } else {
@@ -407,7 +429,8 @@ class Backprop {
     const std::size_t i = static_cast<std::size_t>(b) * beams + r;
     const T yhat = w.yhat[i];
     const T d = w.log_error[i];
-    const T dyhat = static_cast<T>(d / (static_cast<double>(batch_) * beams * loss_)) / (yhat + T(1));
+    if (d == T(0)) return T(0);  // an unlabelled beam, or one exactly right (the loss may then be 0)
+    const T dyhat = static_cast<T>(d / (labelled_ * loss_)) / (yhat + T(1));
     return dyhat * gamma_slope<typename S::gamma>(h);
   }
 
@@ -544,7 +567,7 @@ class Backprop {
   double eps_;
   Loss objective_;
   int batch_ = 0;
-  double loss_ = 0.0, rmsle_ = 0.0;
+  double loss_ = 0.0, rmsle_ = 0.0, labelled_ = 0.0;
   std::vector<Work> work_;
   bool transposed_stale_ = false;
   std::vector<T> gradient_;

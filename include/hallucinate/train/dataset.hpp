@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -147,6 +148,37 @@ Status load_dataset(const std::string& x_path, const std::string& y_path, double
     out.y[i] = static_cast<T>(ys < xs ? ys : xs);
   }
   return Status::success();
+}
+
+// A label mask beside a pair file: [count, beams] of 1 (the beam has ground truth) and 0 (it has
+// none: the depth camera that labelled the recording never saw it). An unlabelled beam's target
+// becomes NaN, which the trainer's losses (backprop.hpp) and the evaluation (evaluate.hpp) skip, so
+// it teaches nothing and is not scored; its laser reading stays the network's input.
+template <class T>
+Status apply_label_mask(const std::string& mask_path, Dataset<T>& data) {
+  NpyArray m;
+  Status s;
+  if (!(s = read_npy(mask_path, m))) return s;
+  if (static_cast<long long>(m.rows) != data.count || static_cast<long long>(m.cols) != data.beams)
+    return Status::error(StatusCode::shape_mismatch, "label mask '%s' is %zu x %zu but the pairs are %d x %d",
+                         mask_path.c_str(), m.rows, m.cols, data.count, data.beams);
+  for (std::size_t i = 0; i < m.values.size(); ++i) {
+    const double v = m.values[i];
+    if (v != 0.0 && v != 1.0)
+      return Status::error(StatusCode::shape_mismatch, "label mask '%s': value %g at scan %zu, beam %zu; expected 0 or 1",
+                           mask_path.c_str(), v, i / m.cols, i % m.cols);
+  }
+  for (std::size_t i = 0; i < m.values.size(); ++i)
+    if (m.values[i] == 0.0) data.y[i] = std::numeric_limits<T>::quiet_NaN();
+  return Status::success();
+}
+
+// Beams with ground truth (all of them unless a label mask was applied).
+template <class T>
+std::size_t labelled_beams(const Dataset<T>& data) noexcept {
+  std::size_t n = 0;
+  for (const T v : data.y) n += !std::isnan(v);
+  return n;
 }
 
 }  // namespace hallucinate::train

@@ -5,6 +5,7 @@
 // r_a a robot would use (evaluate_belief, evaluate_point).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -25,13 +26,17 @@ struct Score {
   double loss = NAN;      // the trained loss's figure in eval mode (Trainer::validate): rmsle, nll or pinball
 };
 
+// Over the labelled beams (y not NaN, dataset.hpp's label mask); NaN when there is none.
 inline double batch_rmsle(const float* yhat, const float* y, std::size_t n) {
   double s = 0.0;
+  std::size_t labelled = 0;
   for (std::size_t i = 0; i < n; ++i) {
+    if (std::isnan(y[i])) continue;
     const double d = std::log(static_cast<double>(yhat[i]) + 1.0) - std::log(static_cast<double>(y[i]) + 1.0);
     s += d * d;
+    ++labelled;
   }
-  return std::sqrt(s / static_cast<double>(n));
+  return labelled ? std::sqrt(s / static_cast<double>(labelled)) : NAN;
 }
 
 template <class S>
@@ -51,14 +56,18 @@ Score evaluate(const Network<S>& net, const Dataset<float>& data, int threads = 
   for (auto& th : team) th.join();
   Score s;
   s.samples = data.count;
+  int scored = 0;  // batches with a labelled beam
   for (int b = 0; b < batches; ++b) {
     const int first = b * batch, n = std::min(batch, data.count - first);
     const std::size_t at = static_cast<std::size_t>(first) * beams, len = static_cast<std::size_t>(n) * beams;
-    s.rmsle += batch_rmsle(yhat.data() + at, data.y.data() + at, len);
+    const float* y = data.y.data() + at;
+    if (std::none_of(y, y + len, [](float v) { return !std::isnan(v); })) continue;  // no labelled beam
+    s.rmsle += batch_rmsle(yhat.data() + at, y, len);
     s.baseline += batch_rmsle(data.x.data() + at, data.y.data() + at, len);
+    ++scored;
   }
-  s.rmsle /= batches;
-  s.baseline /= batches;
+  s.rmsle /= scored;  // NaN when no beam is labelled
+  s.baseline /= scored;
   return s;
 }
 
@@ -138,6 +147,7 @@ Calibration evaluate_belief(const Network<S>& net, const Dataset<float>& data, c
       const float* x = data.scan(s);
       const float* y = data.truth(s);
       for (int i = 0; i < beams; ++i) {
+        if (std::isnan(y[i])) continue;  // unlabelled
         const auto in = detail::groups_of(x[i], y[i], max_range);
         const double u = static_cast<double>(cumulative(*belief, i, y[i]));
         c.loss_sum += belief_nll(*belief, i, static_cast<double>(y[i]));
@@ -166,6 +176,7 @@ Calibration evaluate_point(const Network<S>& net, const Dataset<float>& data, do
       const float* x = data.scan(s);
       const float* y = data.truth(s);
       for (int i = 0; i < beams; ++i) {
+        if (std::isnan(y[i])) continue;  // unlabelled
         const auto in = detail::groups_of(x[i], y[i], max_range);
         c.loss_sum += static_cast<double>(pinball(y[i], out[std::size_t(i)], static_cast<float>(q), static_cast<float*>(nullptr)));
         for (int g = 0; g < beam_groups; ++g) {
