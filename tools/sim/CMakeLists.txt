@@ -32,7 +32,8 @@ if(HALLUCINATE_BUILD_TESTS)
   target_link_libraries(sim_tests PRIVATE hallucinate_sim hallucinate_warnings doctest::doctest)
   target_compile_definitions(sim_tests PRIVATE
     HALLUCINATE_SIM_RECIPES="${HALLUCINATE_SIM_RECIPES}"
-    HALLUCINATE_SIM_TEST_DATA="${_sim_tests}/data")
+    HALLUCINATE_SIM_TEST_DATA="${_sim_tests}/data"
+    HALLUCINATE_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     target_compile_options(sim_tests PRIVATE -O2)
   endif()

@@ -42,12 +42,58 @@ inline LaserSpec scene_laser(const LaserSpec& laser, std::uint64_t scene_seed) {
   return l;
 }
 
-// The scenes of split `split` are drawn from seeds that depend on (dataset seed, split name,
-// scene index); a scene in which no free pose is found is redrawn from a derived seed.
+// Scene k of split `split` and the poses the split scans it from. Seeds depend on (dataset seed,
+// split name, k); a scene in which no free pose is found is redrawn from a derived seed.
+struct DrawnScene {
+  Scene scene;
+  std::uint64_t seed = 0;  // the seed the scene was drawn from (after redraws)
+  std::vector<Pose2D> poses;
+  Rng rng{0};              // the stream the poses came from, after them: the scans' noise continues it
+};
+inline DrawnScene draw_scene(const Recipe& rec, const SplitSpec& split, long long k) {
+  const MixSpec& mix = rec.mixes.at(split.mix);
+  const LaserSpec& laser = split.sensor.empty() ? rec.laser : rec.lasers.at(split.sensor);
+  std::uint64_t seed = scene_seed(rec.seed, split.name, static_cast<std::uint64_t>(k));
+  for (int redraw = 0;; ++redraw) {
+    DrawnScene d{generate_scene(mix, seed, split.name + "/" + std::to_string(k)), seed, {}, Rng(mix64(seed ^ 0x5CA45CA45CA4ULL))};
+    for (long long j = 0; j < split.scans_per_scene; ++j) {
+      auto p = sample_pose(d.scene, rec.truth, laser, mix.look_at_object_probability, d.rng);
+      if (!p) break;
+      d.poses.push_back(*p);
+    }
+    if (static_cast<long long>(d.poses.size()) == split.scans_per_scene) return d;
+    if (redraw > 20) throw std::runtime_error("split '" + split.name + "': no free robot pose in scene " + std::to_string(k) + " (objects too crowded?)");
+    seed = mix64(seed + 0x9E37ULL);
+  }
+}
+
+inline const SplitSpec& split_named(const Recipe& rec, const std::string& name) {
+  for (const SplitSpec& s : rec.splits)
+    if (s.name == name) return s;
+  throw std::runtime_error(rec.path + ": no split named '" + name + "'");
+}
+
+// Scene k of `split`: its own (draw_scene), or, with scenes_from, the very scene of that split (the
+// same rooms of one building) scanned from poses of this split's own random stream.
+inline DrawnScene split_scene(const Recipe& rec, const SplitSpec& split, long long k) {
+  if (split.scenes_from.empty()) return draw_scene(rec, split, k);
+  const SplitSpec& source = split_named(rec, split.scenes_from);
+  DrawnScene d = draw_scene(rec, source, k);
+  d.poses.clear();
+  const LaserSpec& laser = split.sensor.empty() ? rec.laser : rec.lasers.at(split.sensor);
+  d.rng = Rng(mix64(d.seed ^ hash_name(split.name) ^ 0x5CA4F40AULL));
+  for (long long j = 0; j < split.scans_per_scene; ++j) {
+    auto p = sample_pose(d.scene, rec.truth, laser, rec.mixes.at(source.mix).look_at_object_probability, d.rng);
+    if (!p) throw std::runtime_error("split '" + split.name + "': no free robot pose in scene " + std::to_string(k) + " of '" + source.name + "'");
+    d.poses.push_back(*p);
+  }
+  return d;
+}
+
+// The scenes of split `split` (split_scene), each scanned from its poses.
 inline SplitData generate_split(const Recipe& rec, const SplitSpec& split, std::ostream* log = nullptr) {
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
-  const MixSpec& mix = rec.mixes.at(split.mix);
   const LaserSpec& laser = split.sensor.empty() ? rec.laser : rec.lasers.at(split.sensor);
   SplitData d;
   d.name = split.name;
@@ -61,23 +107,11 @@ inline SplitData generate_split(const Recipe& rec, const SplitSpec& split, std::
   const DepthCameraSpec* camera = rec.source == TruthSource::camera ? &rec.camera : nullptr;
   std::size_t row = 0;
   for (long long k = 0; k < split.scenes; ++k) {
-    std::uint64_t seed = scene_seed(rec.seed, split.name, static_cast<std::uint64_t>(k));
-    for (int redraw = 0;; ++redraw) {
-      const Scene scene = generate_scene(mix, seed, split.name + "/" + std::to_string(k));
-      Rng rng(mix64(seed ^ 0x5CA45CA45CA4ULL));
-      std::vector<Pose2D> poses;
-      for (long long j = 0; j < split.scans_per_scene; ++j) {
-        auto p = sample_pose(scene, rec.truth, laser, mix.look_at_object_probability, rng);
-        if (!p) break;
-        poses.push_back(*p);
-      }
-      if (static_cast<long long>(poses.size()) < split.scans_per_scene) {
-        if (redraw > 20) throw std::runtime_error("split '" + split.name + "': no free robot pose in scene " + std::to_string(k) + " (objects too crowded?)");
-        seed = mix64(seed + 0x9E37ULL);
-        continue;
-      }
-      PairSimulator sim(scene, scene_laser(laser, seed), rec.truth, camera);
-      for (const Pose2D& p : poses) {
+    DrawnScene drawn = split_scene(rec, split, k);
+    Rng& rng = drawn.rng;
+    {
+      PairSimulator sim(drawn.scene, scene_laser(laser, drawn.seed), rec.truth, camera);
+      for (const Pose2D& p : drawn.poses) {
         sim.simulate(p, rng, &d.x[row * d.beams], &d.y[row * d.beams]);
         d.pose[row * 3 + 0] = static_cast<float>(p.x);
         d.pose[row * 3 + 1] = static_cast<float>(p.y);
@@ -85,7 +119,6 @@ inline SplitData generate_split(const Recipe& rec, const SplitSpec& split, std::
         d.scene[row] = static_cast<std::int32_t>(k);
         ++row;
       }
-      break;
     }
     const auto now = std::chrono::steady_clock::now();
     if (log && now - last_report > std::chrono::seconds(2)) {
@@ -162,7 +195,7 @@ inline std::vector<SplitData> generate_dataset(Recipe rec, const GenerateOptions
   // Scene seeds must never repeat across splits (test scenes unseen in training).
   std::set<std::uint64_t> seeds;
   for (const SplitSpec& s : rec.splits)
-    for (long long k = 0; k < s.scenes; ++k)
+    for (long long k = 0; s.scenes_from.empty() && k < s.scenes; ++k)  // scenes_from: the same rooms on purpose
       if (!seeds.insert(scene_seed(rec.seed, s.name, static_cast<std::uint64_t>(k))).second)
         throw std::runtime_error("scene seed collision between splits; choose another seed");
 

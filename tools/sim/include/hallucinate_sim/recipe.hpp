@@ -60,6 +60,9 @@ struct SplitSpec {
   long long scenes = 0, scans_per_scene = 0;
   int line = 0;
   std::string sensor;  // a [sensor NAME], or empty for [sensor]
+  // Another split whose scenes (rooms) this one scans again from other poses: the same building,
+  // e.g. the unseen scans of the building a robot recorded a drive in. Its mix is that split's.
+  std::string scenes_from;
   std::size_t pairs() const { return static_cast<std::size_t>(scenes * scans_per_scene); }
 };
 
@@ -234,6 +237,7 @@ inline Recipe parse_recipe(std::istream& in, const std::string& file) {
       s.line = sec.line;
       r.text("mix", s.mix);
       r.text("sensor", s.sensor);
+      r.text("scenes_from", s.scenes_from);
       r.integer("scenes", s.scenes, 1, 10000000);
       r.integer("scans_per_scene", s.scans_per_scene, 1, 100000);
       r.apply();
@@ -243,6 +247,16 @@ inline Recipe parse_recipe(std::istream& in, const std::string& file) {
         r.fail(e->line, "unknown sensor '" + s.sensor + "' (define [sensor " + s.sensor + "] above)");
       if (const ConfigEntry* e = r.find("mix"); e && !rec.mixes.count(s.mix))
         r.fail(e->line, "unknown mix '" + s.mix + "' (define [mix " + s.mix + "] above)");
+      if (const ConfigEntry* e = r.find("scenes_from")) {
+        const SplitSpec* from = nullptr;
+        for (const SplitSpec& o : rec.splits) from = o.name == s.scenes_from ? &o : from;
+        if (!from) r.fail(e->line, "scenes_from: unknown split '" + s.scenes_from + "' (define it above)");
+        if (!from->scenes_from.empty()) r.fail(e->line, "scenes_from: split '" + s.scenes_from + "' borrows its scenes itself");
+        if (r.find("mix")) r.fail(e->line, "a split with scenes_from takes the mix of '" + s.scenes_from + "'; give no mix");
+        if (s.scenes > from->scenes)
+          r.fail(e->line, "scenes_from '" + s.scenes_from + "' has " + std::to_string(from->scenes) + " scenes, fewer than " + std::to_string(s.scenes));
+        s.mix = from->mix;
+      }
       if (split_lines.count(s.name)) r.fail(sec.line, "split '" + s.name + "' defined twice");
       for (char c : s.name)
         if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'))
