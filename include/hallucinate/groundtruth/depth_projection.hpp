@@ -120,16 +120,9 @@ inline std::size_t beam_of_bearing(double bearing, const ScanGeometry& g, bool r
 
 }  // namespace detail
 
-// Projects `image` into `camera_ranges` (beam_count entries): planar distance from the laser
-// origin to the closest kept point in each beam, or NaN where the camera gave no point there
-// (outside its field of view, or nothing within its depth window and height band).
-// `points_per_beam` (optional, may be null) receives how many points each beam kept.
-inline Status project_depth_to_scan(const DepthImage& image, const DepthCamera& camera,
-                                    const ScanGeometry& geometry, const HeightBand& band,
-                                    float* camera_ranges, std::size_t camera_ranges_size,
-                                    std::uint32_t* points_per_beam = nullptr,
-                                    std::size_t points_per_beam_size = 0) {
-  if (image.depth == nullptr || camera_ranges == nullptr) return detail::null_pointer();
+namespace detail {
+inline Status check_camera(const DepthImage& image, const DepthCamera& camera) {
+  if (image.depth == nullptr) return null_pointer();
   if (image.width == 0 || image.height == 0 ||
       (image.row_stride != 0 && image.row_stride < image.width))
     return Status::error(StatusCode::bad_image_size, "bad depth image size or row stride");
@@ -142,6 +135,59 @@ inline Status project_depth_to_scan(const DepthImage& image, const DepthCamera& 
       !std::isfinite(m.x) || !std::isfinite(m.y) || std::isnan(camera.limits.min_depth) ||
       std::isnan(camera.limits.max_depth))
     return Status::error(StatusCode::bad_camera_pose, "bad camera mount or depth limits");
+  return Status::success();
+}
+
+// Every valid pixel (depth within the camera's limits) lifted into the laser frame: visit(x, y, z),
+// x forward, y left, z above the floor [m]. Inputs already checked.
+template <class Visit>
+void for_each_point(const DepthImage& image, const DepthCamera& camera, Visit&& visit) {
+  const PinholeIntrinsics& k = camera.intrinsics;
+  const CameraMount& m = camera.mount;
+  const double cp = std::cos(m.pitch), sp = std::sin(m.pitch);
+  const double cyaw = std::cos(m.yaw), syaw = std::sin(m.yaw);
+  const std::size_t stride = image.row_stride == 0 ? image.width : image.row_stride;
+  for (std::size_t v = 0; v < image.height; ++v) {
+    const float* row = image.depth + v * stride;
+    const double ray_down = (static_cast<double>(v) - k.cy) / k.fy;  // optical y per unit depth
+    for (std::size_t u = 0; u < image.width; ++u) {
+      const double d = row[u];
+      if (!(d > 0) || !std::isfinite(d) || d < camera.limits.min_depth || d > camera.limits.max_depth)
+        continue;
+      const double ray_right = (static_cast<double>(u) - k.cx) / k.fx;
+      // Optical (right, down, forward) -> camera body (forward, left, up).
+      const double bx = d, by = -ray_right * d, bz = -ray_down * d;
+      // Pitch about +y (positive looks down), then yaw about +z, then mount offset.
+      const double px = bx * cp + bz * sp;
+      const double pz = -bx * sp + bz * cp + m.height;
+      const double qx = px * cyaw - by * syaw + m.x;
+      const double qy = px * syaw + by * cyaw + m.y;
+      visit(qx, qy, pz);
+    }
+  }
+}
+}  // namespace detail
+
+// Every valid pixel of `image` as a 3D point in the laser frame: visit(x, y, z) with x forward,
+// y left, z above the floor [m] (floor points included; e.g. to build a map over many frames).
+template <class Visit>
+Status lift_depth_image(const DepthImage& image, const DepthCamera& camera, Visit&& visit) {
+  const Status s = detail::check_camera(image, camera);
+  if (s) detail::for_each_point(image, camera, visit);
+  return s;
+}
+
+// Projects `image` into `camera_ranges` (beam_count entries): planar distance from the laser
+// origin to the closest kept point in each beam, or NaN where the camera gave no point there
+// (outside its field of view, or nothing within its depth window and height band).
+// `points_per_beam` (optional, may be null) receives how many points each beam kept.
+inline Status project_depth_to_scan(const DepthImage& image, const DepthCamera& camera,
+                                    const ScanGeometry& geometry, const HeightBand& band,
+                                    float* camera_ranges, std::size_t camera_ranges_size,
+                                    std::uint32_t* points_per_beam = nullptr,
+                                    std::size_t points_per_beam_size = 0) {
+  if (image.depth == nullptr || camera_ranges == nullptr) return detail::null_pointer();
+  if (const Status s = detail::check_camera(image, camera); !s) return s;
   if (!detail::valid_geometry(geometry)) return detail::bad_scan_geometry();
   if (!(band.eps <= band.robot_height) || std::isnan(band.eps))
     return Status::error(StatusCode::bad_height_band, "bad height band (need eps <= robot_height)");
@@ -156,34 +202,15 @@ inline Status project_depth_to_scan(const DepthImage& image, const DepthCamera& 
   }
   const double increment = geometry.angle_increment;
   const bool ring = static_cast<double>(n) * increment >= detail::two_pi - 0.5 * increment;
-  const double cp = std::cos(m.pitch), sp = std::sin(m.pitch);
-  const double cyaw = std::cos(m.yaw), syaw = std::sin(m.yaw);
-  const std::size_t stride = image.row_stride == 0 ? image.width : image.row_stride;
-
-  for (std::size_t v = 0; v < image.height; ++v) {
-    const float* row = image.depth + v * stride;
-    const double ray_down = (static_cast<double>(v) - k.cy) / k.fy;  // optical y per unit depth
-    for (std::size_t u = 0; u < image.width; ++u) {
-      const double d = row[u];
-      if (!(d > 0) || !std::isfinite(d) || d < camera.limits.min_depth || d > camera.limits.max_depth)
-        continue;
-      const double ray_right = (static_cast<double>(u) - k.cx) / k.fx;
-      // Optical (right, down, forward) -> camera body (forward, left, up).
-      const double bx = d, by = -ray_right * d, bz = -ray_down * d;
-      // Pitch about +y (positive looks down), then yaw about +z, then mount offset.
-      const double px = bx * cp + bz * sp;
-      const double pz = -bx * sp + bz * cp + m.height;
-      if (pz < band.eps || pz > band.robot_height) continue;
-      const double qx = px * cyaw - by * syaw + m.x;
-      const double qy = px * syaw + by * cyaw + m.y;
-      const std::size_t beam = detail::beam_of_bearing(std::atan2(qy, qx), geometry, ring);
-      if (beam >= n) continue;
-      const float r = static_cast<float>(std::hypot(qx, qy));
-      // NaN marks "no point yet": the comparison below is false for it, so test explicitly.
-      if (std::isnan(camera_ranges[beam]) || r < camera_ranges[beam]) camera_ranges[beam] = r;
-      if (points_per_beam != nullptr) ++points_per_beam[beam];
-    }
-  }
+  detail::for_each_point(image, camera, [&](double qx, double qy, double pz) {
+    if (pz < band.eps || pz > band.robot_height) return;
+    const std::size_t beam = detail::beam_of_bearing(std::atan2(qy, qx), geometry, ring);
+    if (beam >= n) return;
+    const float r = static_cast<float>(std::hypot(qx, qy));
+    // NaN marks "no point yet": the comparison below is false for it, so test explicitly.
+    if (std::isnan(camera_ranges[beam]) || r < camera_ranges[beam]) camera_ranges[beam] = r;
+    if (points_per_beam != nullptr) ++points_per_beam[beam];
+  });
   return Status::success();
 }
 

@@ -13,6 +13,9 @@
 
 namespace hallucinate::sim {
 
+// poses.npy puts room k at x + k * room_spacing: no room of a recipe is this large.
+inline constexpr double room_spacing = 200.0;
+
 struct RecordOptions {
   std::string out_dir;
   std::string split;         // the building: this split's scenes, driven through in order
@@ -48,7 +51,9 @@ inline RecordingInfo record_drive(Recipe rec, const RecordOptions& o) {
       scans.insert(scans.end(), x.begin(), x.end());
       truth.insert(truth.end(), y.begin(), y.end());
       depth.insert(depth.end(), image.begin(), image.end());
-      poses.insert(poses.end(), {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.yaw)});
+      // One map frame for the building, as a robot's localisation gives it: the rooms side by side.
+      poses.insert(poses.end(), {static_cast<float>(p.x + room_spacing * static_cast<double>(k)), static_cast<float>(p.y),
+                                 static_cast<float>(p.yaw)});
       rooms.push_back(static_cast<std::int32_t>(k));
     }
     if (o.log) *o.log << "[record] room " << (k + 1) << "/" << split.scenes << ": " << path.size() << " frames\n";
