@@ -64,6 +64,14 @@ if(TARGET hallucinate-train AND TARGET hallucinate-eval)
             --work ${CMAKE_CURRENT_BINARY_DIR}/train_head_cli)
 endif()
 
+# Fine-tuning on a robot's own recording (docs/finetune.md), end to end on a tiny simulated drive:
+# hallucinate-sim record, hallucinate-label's refusals, tools/train/finetune.sh.
+if(TARGET hallucinate-train AND TARGET hallucinate-eval AND TARGET hallucinate-label AND TARGET hallucinate-sim)
+  add_test(NAME train_finetune_test
+    COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/finetune_check.py
+            --build ${PROJECT_BINARY_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/train_finetune)
+endif()
+
 # The committed models (weights/default.safetensors, the shipped mixture; weights/point.safetensors):
 # C++ loader, PyTorch loader, agreement.
 hallucinate_test(train_weights_test train/weights_test.cpp)

@@ -14,6 +14,8 @@
 #include <hallucinate_sim/npy_writer.hpp>
 #include <hallucinate_sim/output_files.hpp>
 
+#include <hallucinate/train/dataset.hpp>
+
 #include "evaluate.hpp"
 #include "real_logs.hpp"
 #include "weights.hpp"
@@ -26,7 +28,7 @@ namespace {
 const char* usage =
     "usage: hallucinate-navbench [--weights FILE [--name NAME] [--risk A,B,...]]... [--no-default-models] [--seed N]\n"
     "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
-    "                            [--real-logs DIR] [--csv FILE] [--scenarios-only]\n"
+    "                            [--real-logs DIR] [--csv FILE] [--scenarios-only] [--pairs DIR/SPLIT]...\n"
     "Rows: the raw laser, the ground truth, the shipped model, the point model that shipped before it\n"
     "(weights/point.safetensors) and the paper's configuration (weights/paper_config0.safetensors), then\n"
     "every --weights FILE (named NAME or by the file); a\n"
@@ -39,7 +41,10 @@ const char* usage =
     "--real-logs DIR: every model on the CARMEN logs in DIR (aces, csail, freiburg-101, orebro .log.gz):\n"
     "how many of the laser's beams the output pulls in, by range (no ground truth there).\n"
     "--csv FILE: the summary figures, one line per row, scan geometry and style (for tradeoff.py).\n"
-    "--scenarios-only: write --scenarios DIR and stop (training data for tools/train/train_mixture.sh).\n";
+    "--scenarios-only: write --scenarios DIR and stop (training data for tools/train/train_mixture.sh).\n"
+    "--pairs DIR/SPLIT: instead of the scenarios, every row's per-beam figures (RMSLE, near miss, near\n"
+    "phantom, as above) on the simulator's pairs DIR/SPLIT_x.npy, DIR/SPLIT_y.npy (0.5 degree beams,\n"
+    "centred ahead, 30 m), e.g. a building's unseen scans (docs/finetune.md).\n";
 
 std::string pct(int num, int den) {
   if (den == 0) return "-";
@@ -230,6 +235,48 @@ void draw(const std::string& dir, std::vector<Row>& rows, const std::vector<Case
   files.commit();
 }
 
+// --pairs: every row on the pairs of one split, per beam (the benchmark's near miss and near phantom).
+std::string pairs_table(std::vector<Row>& rows, const std::vector<std::string>& sets) {
+  std::ostringstream o;
+  o << "| pairs | row | beams | RMSLE | near miss (hidden beams) | near phantom (right beams) |\n"
+    << "| --- | --- | ---: | ---: | ---: | ---: |\n";
+  for (const std::string& set : sets) {
+    train::NpyArray x, y;
+    Status st = train::read_npy(set + "_x.npy", x);
+    if (st) st = train::read_npy(set + "_y.npy", y);
+    if (!st) throw std::runtime_error(st.message());
+    if (x.rows != y.rows || x.cols != y.cols) throw std::runtime_error(set + ": _x.npy and _y.npy differ in shape");
+    const sim::LaserSpec laser = sim::LaserSpec::s300(x.cols);
+    if (laser.field_of_view() > two_pi + 1e-9) throw std::runtime_error(set + ": more than 720 beams of 0.5 degree");
+    const std::vector<float> xs(x.values.begin(), x.values.end()), ys(y.values.begin(), y.values.end());
+    std::vector<float> out(x.cols);
+    for (Row& row : rows) {
+      if (row.kind == Row::Kind::model) {
+        scan::Options options;
+        options.sanitising = scan::Sanitising::authors_training();
+        options.risk = row.risk;
+        if (const Status s = row.model->configure(geometry_of(laser), options); !s) throw std::runtime_error(s.message());
+      }
+      BeamTally t;
+      for (std::size_t k = 0; k < x.rows; ++k) {
+        const float* scan = xs.data() + k * x.cols;
+        const float* truth = ys.data() + k * x.cols;
+        if (row.kind == Row::Kind::laser) out.assign(scan, scan + x.cols);
+        else if (row.kind == Row::Kind::truth) out.assign(truth, truth + x.cols);
+        else row.model->process(scan, out.data());
+        t.add(tally_beams(scan, truth, out.data(), x.cols, laser.max_range));
+      }
+      char line[512];
+      std::snprintf(line, sizeof line, "| %s | %s | %lld | %.5f | %.3f (%lld) | %.3f (%lld) |\n", set.c_str(), row.name.c_str(),
+                    t.beams, std::sqrt(t.squared_log_error / double(std::max(1LL, t.beams))),
+                    t.hidden ? double(t.missed) / double(t.hidden) : 0.0, t.hidden,
+                    t.right ? double(t.phantoms) / double(t.right) : 0.0, t.right);
+      o << line;
+    }
+  }
+  return o.str();
+}
+
 void write_scenarios(const std::string& dir, const std::vector<Case>& cases) {
   sim::OutputFiles files(dir);
   {
@@ -288,6 +335,7 @@ int run(int argc, char** argv) {
   int per_family = 0;
   std::string markdown, scenarios, drawings, logs, csv_file;
   bool scenarios_only = false;
+  std::vector<std::string> pair_sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -343,6 +391,8 @@ int run(int argc, char** argv) {
       csv_file = value("a file");
     } else if (a == "--real-logs") {
       logs = value("a folder");
+    } else if (a == "--pairs") {
+      pair_sets.push_back(value("DIR/SPLIT"));
     } else {
       throw std::runtime_error("unknown argument '" + a + "' (see --help)");
     }
@@ -372,6 +422,18 @@ int run(int argc, char** argv) {
     }
   }
 
+  if (!pair_sets.empty()) {
+    if (scenarios_only || !scenarios.empty() || !drawings.empty() || !csv_file.empty())
+      throw std::runtime_error("--pairs replaces the scenarios: give it without --scenarios, --draw or --csv");
+    std::string text = pairs_table(rows, pair_sets);
+    if (!logs.empty()) text += "\n" + real_log_table(rows, logs);
+    std::fputs(text.c_str(), stdout);
+    if (!markdown.empty()) {
+      std::ofstream f(markdown);
+      if (!(f << text)) throw std::runtime_error("cannot write '" + markdown + "'");
+    }
+    return 0;
+  }
   CaseCounts counts;
   if (per_family > 0) counts = {per_family, per_family, per_family, per_family};
   const auto t0 = std::chrono::steady_clock::now();

@@ -17,7 +17,11 @@ endfunction()
 
 _hl_train_program(hallucinate-train train_main.cpp)
 _hl_train_program(hallucinate-eval eval_main.cpp)
-install(TARGETS hallucinate-train hallucinate-eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# hallucinate-label: fine-tuning pairs from a robot's recording (reads the recording format of
+# tools/sim/include/hallucinate_sim/recording.hpp, std only).
+_hl_train_program(hallucinate-label label_main.cpp)
+target_link_libraries(hallucinate-label PRIVATE hallucinate_sim)
+install(TARGETS hallucinate-train hallucinate-eval hallucinate-label RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(HALLUCINATE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -20,7 +20,7 @@ const char* usage =
     "         [--noise 0.02 (metres, 0 = none)] [--no-flip] [--seed 0] [--threads 2] [--patience 0]\n"
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
     "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|pinball] [--quantile Q]\n"
-    "         [--train-mask F] [--val-mask F]\n"
+    "         [--train-mask F] [--val-mask F] [--time-limit MINUTES]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
     "allowed; y: ground truth in metres) and DIR/{train,val}_mask.npy. A label mask (same shape, 1 = the\n"
     "beam has ground truth, 0 = it has none, e.g. a depth camera never saw it) keeps unlabelled beams out\n"
@@ -30,11 +30,14 @@ const char* usage =
     "point head trains by rmsle (default) or by pinball at level Q (its output: a range the truth is nearer\n"
     "than with probability Q). Then the best epoch is the best validation nll or pinball. --init from a point\n"
     "model starts a laplace/mixture2 model from it. mixture2_deep: the mixture on DeepMixtureSpec (five\n"
-    "levels, channels 16,32,64,128,256), trained from scratch.\n";
+    "levels, channels 16,32,64,128,256), trained from scratch. With --init and no --head, the head is the\n"
+    "file's (fine-tuning). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
+    "expected to take as long as the last): a robot's training budget.\n";
 
 struct Settings {
   std::string train_x, train_y, val_x, val_y, train_mask, val_mask, out, checkpoint, init, data, skip, gamma, head;
   int epochs = 2000, patience = 0;
+  double time_limit_s = INFINITY;
   bool resume = false, quiet = false;
   double max_range = 30.0;
   train::TrainOptions options;
@@ -175,7 +178,14 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
   };
 
   int epoch = first_epoch;
+  const auto started = std::chrono::steady_clock::now();
+  double last_epoch_s = 0.0;
   for (; epoch <= st.epochs; ++epoch) {
+    // The next epoch is expected to take as long as the last: start it only if it ends in time.
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() + last_epoch_s > st.time_limit_s) {
+      if (!st.quiet) std::printf("time limit: another epoch would end after %g min; stopping before epoch %d\n", st.time_limit_s / 60.0, epoch);
+      break;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const double loss = trainer.epoch(data, epoch);
     const double train_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -198,6 +208,7 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
       write_out(epoch, score);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    last_epoch_s = seconds;
     if (!st.quiet) {
       std::printf("epoch %d/%d loss %.6f", epoch, st.epochs, loss);
       if (!by_rmsle && trainer.epoch_rmsle() == trainer.epoch_rmsle()) std::printf(" rmsle %.6f", trainer.epoch_rmsle());
@@ -238,7 +249,7 @@ int run(int argc, char** argv) {
   cli::Args a(argc, argv,
               {"--data", "--train-x", "--train-y", "--val-x", "--val-y", "--out", "--epochs", "--batch", "--lr", "--skip",
                "--gamma", "--noise", "--seed", "--threads", "--patience", "--checkpoint", "--init", "--max-range", "--head",
-               "--loss", "--quantile", "--train-mask", "--val-mask"},
+               "--loss", "--quantile", "--train-mask", "--val-mask", "--time-limit"},
               {"--no-flip", "--resume", "--quiet"});
   Settings st;
   st.data = a.get("--data");
@@ -279,7 +290,17 @@ int run(int argc, char** argv) {
   st.patience = static_cast<int>(a.integer("--patience", 0, 0, 1000000));
   st.skip = a.get("--skip", "add");
   st.gamma = a.get("--gamma", "2");
-  st.head = a.get("--head", "point");
+  if (a.has("--time-limit")) {
+    st.time_limit_s = 60.0 * a.number("--time-limit", 0.0);
+    if (!(st.time_limit_s > 0)) throw Failure("--time-limit must be a positive number of minutes", 2);
+  }
+  std::string init_head = "point";
+  if (!st.init.empty() && !a.has("--head")) {  // fine-tuning: the file's own head
+    auto f = open_safetensors(st.init);
+    init_head = cli::head_option_of(meta_or(f->view, "head", ""), meta_or(f->view, "components", ""),
+                                    meta_or(f->view, "channels", ""));
+  }
+  st.head = a.get("--head", init_head);
   if (!cli::is_head_option(st.head))
     throw Failure(std::string("--head must be ") + cli::head_options_text + ", not '" + st.head + "'", 2);
   const bool point = st.head == "point";

@@ -1,0 +1,203 @@
+// Training pairs from a robot's own recording (hallucinate-label, docs/finetune.md): the paper's
+// ground truth y = min(laser, camera) (eq. 2, groundtruth/depth_projection.hpp) on the beams its depth
+// camera sees, a label mask of 0 on every other beam, cut into windows of the model's beams.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <hallucinate/groundtruth/depth_projection.hpp>
+#include <hallucinate/numbers.hpp>
+
+#include "hallucinate_sim/recording.hpp"
+
+namespace hallucinate::labels {
+
+struct Options {
+  int window = 126;        // the model's beams
+  int stride = 8;          // beams from one window to the next
+  int min_labelled = 16;   // a window with fewer labelled beams teaches too little to keep
+  groundtruth::HeightBand band;  // [eps, robot height]
+  bool from_truth = false;  // label every beam from truth.npy (simulated recordings): the reference
+};
+
+// Pairs as hallucinate-train reads them: x the laser [metres], y the label (NaN where unlabelled),
+// mask 1 / 0.
+struct Pairs {
+  int beams = 0;
+  std::size_t count = 0;
+  std::vector<float> x, y, mask;
+};
+
+// An angle in (-pi, pi].
+inline double wrap_pi(double a) {
+  a = std::fmod(a + pi, two_pi);
+  if (a <= 0) a += two_pi;
+  return a - pi;
+}
+
+// Beams whose whole width lies inside the camera's horizontal field of view (the row through the
+// principal point: a pitched camera sees a little wider below it, never narrower).
+inline std::vector<char> camera_view(const sim::RecordingInfo& r) {
+  const auto& k = r.camera.intrinsics;
+  const double cp = std::cos(r.camera.mount.pitch);
+  auto bearing = [&](double u) { return std::atan2(-(u - k.cx) / k.fx, cp); };
+  // Pixel columns reach from u = -0.5 to width - 0.5.
+  const double left = bearing(-0.5), right = bearing(static_cast<double>(r.depth_width) - 0.5);
+  std::vector<char> in(r.laser_beams, 0);
+  for (std::size_t i = 0; i < r.laser_beams; ++i) {
+    const double centre = r.laser_angle_min + static_cast<double>(i) * r.laser_angle_increment - r.camera.mount.yaw;
+    const double a = wrap_pi(centre - 0.5 * r.laser_angle_increment), b = wrap_pi(centre + 0.5 * r.laser_angle_increment);
+    in[i] = a >= right && b <= left && a <= b;
+  }
+  return in;
+}
+
+// One frame's labels over the whole scan: y (metres, NaN = unlabelled) and the mask.
+inline void label_scan(const sim::RecordingInfo& r, const float* laser, const float* depth, const float* truth,
+                       const Options& o, const std::vector<char>& view, std::vector<float>& camera,
+                       float* y, float* mask) {
+  const std::size_t n = r.laser_beams;
+  if (o.from_truth) {
+    for (std::size_t i = 0; i < n; ++i) {
+      y[i] = truth[i];
+      mask[i] = 1.f;
+    }
+    return;
+  }
+  camera.resize(n);
+  const groundtruth::DepthImage image{depth, r.depth_width, r.depth_height, 0};
+  const auto geometry = groundtruth::scan_geometry(r.laser_angle_min, r.laser_angle_increment, n);
+  const Status s = groundtruth::project_depth_to_scan(image, r.camera, geometry, o.band, camera.data(), n);
+  if (!s) throw std::runtime_error(std::string("depth projection: ") + s.message());
+  for (std::size_t i = 0; i < n; ++i) {
+    mask[i] = view[i] ? 1.f : 0.f;
+    y[i] = view[i] ? groundtruth::fuse_beam(laser[i], camera[i]) : std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
+// The drive's camera points in the map frame (poses.npy), so that a frame's labels can use what the
+// camera saw from elsewhere: a table top seen from 3 m is still there when the robot stands too close
+// for the camera to see it, or faces away. Obstacles (points within the height band) go on a fine
+// grid, observed space (any valid pixel, the floor included) on a coarse one; each cell keeps the
+// frames that saw it, and a frame's labels use only what was seen within `window` frames of it
+// (furniture stays; people move on).
+class DriveMap {
+ public:
+  struct Pose {
+    double x = 0, y = 0, yaw = 0;
+  };
+  explicit DriveMap(double obstacle_cell = 0.025, double seen_cell = 0.1) : fine_(obstacle_cell), coarse_(seen_cell) {}
+
+  void add(std::uint32_t frame, const groundtruth::DepthImage& image, const groundtruth::DepthCamera& camera, Pose p,
+           const groundtruth::HeightBand& band) {
+    const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+    const Status st = groundtruth::lift_depth_image(image, camera, [&](double x, double y, double z) {
+      if (z > band.robot_height) return;  // above the robot: says nothing about its way
+      const double mx = p.x + c * x - s * y, my = p.y + s * x + c * y;
+      note(seen_[key(mx, my, coarse_)], frame);
+      if (z < band.eps) return;  // the floor
+      const auto k = key(mx, my, fine_);
+      auto it = obstacle_index_.find(k);
+      if (it == obstacle_index_.end()) {
+        it = obstacle_index_.emplace(k, obstacles_.size()).first;
+        obstacles_.push_back({0.0, 0.0, {}});
+      }
+      Obstacle& o = obstacles_[it->second];
+      note(o.frames, frame);
+      // The cell's place is the mean of its points, not its centre.
+      ++o.points;
+      o.x += (mx - o.x) / o.points;
+      o.y += (my - o.y) / o.points;
+    });
+    if (!st) throw std::runtime_error(std::string("depth image: ") + st.message());
+  }
+
+  // Per beam of a scan taken at pose p in frame `frame`: the distance to the nearest obstacle seen
+  // within `window` frames and `max_range` metres (+inf: none).
+  void nearest(std::uint32_t frame, std::uint32_t window, Pose p, double angle_min, double increment, std::size_t beams,
+               double max_range, float* out) const {
+    for (std::size_t i = 0; i < beams; ++i) out[i] = std::numeric_limits<float>::infinity();
+    const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+    for (const Obstacle& o : obstacles_) {
+      const double dx = o.x - p.x, dy = o.y - p.y;
+      if (std::fabs(dx) > max_range || std::fabs(dy) > max_range) continue;
+      const double d = std::hypot(dx, dy);
+      if (o.points < min_points || d > max_range || d < 1e-6 || !within(o.frames, frame, window)) continue;
+      const double lx = c * dx + s * dy, ly = -s * dx + c * dy;  // into the laser frame
+      // The cell stands for a patch of surface its own size: it covers the beams within its angular
+      // width (near the robot a cell seen from afar is wider than a beam; binned to one beam only,
+      // the patches of one surface would leave gaps between them).
+      const double bearing = std::atan2(ly, lx), half = std::atan2(0.5 * fine_, d);
+      const double first = std::ceil((bearing - half - angle_min) / increment - 0.5);
+      const double last = std::floor((bearing + half - angle_min) / increment + 0.5);
+      for (double b = std::max(first, 0.0); b <= last && b < static_cast<double>(beams); b += 1.0) {
+        float& v = out[static_cast<std::size_t>(b)];
+        v = std::min(v, static_cast<float>(d));
+      }
+    }
+  }
+
+  // Whether the camera saw every 5 cm of the ray from `from` to `to` metres at `bearing` (laser frame)
+  // within `window` frames.
+  bool seen_along(std::uint32_t frame, std::uint32_t window, Pose p, double bearing, double from, double to) const {
+    const double a = p.yaw + bearing, c = std::cos(a), s = std::sin(a);
+    for (double r = from; r <= to; r += 0.05) {
+      const auto it = seen_.find(key(p.x + r * c, p.y + r * s, coarse_));
+      if (it == seen_.end() || !within(it->second, frame, window)) return false;
+    }
+    return true;
+  }
+
+  std::size_t obstacle_cells() const noexcept { return obstacles_.size(); }
+  std::uint32_t min_points = 1;  // a cell with fewer points over the drive is taken for depth noise
+
+ private:
+  struct Obstacle {
+    double x, y;
+    std::vector<std::uint32_t> frames;
+    std::uint32_t points = 0;
+  };
+  static std::int64_t key(double x, double y, double cell) {
+    const auto ix = static_cast<std::int64_t>(std::floor(x / cell)), iy = static_cast<std::int64_t>(std::floor(y / cell));
+    return (ix << 32) ^ (iy & 0xffffffffLL);
+  }
+  static void note(std::vector<std::uint32_t>& frames, std::uint32_t frame) {
+    if (frames.empty() || frames.back() != frame) frames.push_back(frame);  // frames arrive in order
+  }
+  static bool within(const std::vector<std::uint32_t>& frames, std::uint32_t frame, std::uint32_t window) {
+    const std::uint32_t lo = frame > window ? frame - window : 0;
+    const auto it = std::lower_bound(frames.begin(), frames.end(), lo);
+    return it != frames.end() && *it <= frame + window;
+  }
+  double fine_, coarse_;
+  std::vector<Obstacle> obstacles_;
+  std::unordered_map<std::int64_t, std::size_t> obstacle_index_;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> seen_;
+};
+
+// Appends the windows of one labelled scan that hold at least min_labelled labelled beams.
+inline void add_windows(const float* laser, const float* y, const float* mask, int beams, const Options& o, Pairs& out) {
+  if (beams < o.window) throw std::runtime_error("the laser has " + std::to_string(beams) + " beams, fewer than the model's " + std::to_string(o.window));
+  out.beams = o.window;
+  std::vector<int> starts;
+  for (int s = 0; s + o.window <= beams; s += o.stride) starts.push_back(s);
+  if (starts.back() != beams - o.window) starts.push_back(beams - o.window);  // the scan's far end too
+  for (int s : starts) {
+    int labelled = 0;
+    for (int i = 0; i < o.window; ++i) labelled += mask[s + i] != 0.f;
+    if (labelled < o.min_labelled) continue;
+    out.x.insert(out.x.end(), laser + s, laser + s + o.window);
+    out.y.insert(out.y.end(), y + s, y + s + o.window);
+    out.mask.insert(out.mask.end(), mask + s, mask + s + o.window);
+    ++out.count;
+  }
+}
+
+}  // namespace hallucinate::labels
