@@ -9,18 +9,9 @@
 #include <hallucinate/spec.hpp>
 #include <hallucinate/status.hpp>
 
-namespace hallucinate::cli {
+#include "table1.hpp"
 
-// What selects a compiled spec: N, skip mode, gamma = gamma_num / gamma_den, and the head (head.hpp;
-// the distributional heads are compiled for the authors' shape, skip add, gamma 2).
-struct ModelShape {
-  int beams = 126;
-  Skip skip = Skip::add;
-  int gamma_num = 2, gamma_den = 1;
-  HeadKind head = HeadKind::point;
-  int components = 1;  // a mixture's K
-  int depth = 4;       // encoder levels: 4 (16-32-64-128, the authors'), 5 (DeepMixtureSpec)
-};
+namespace hallucinate::cli {
 
 // One loaded network plus the scan pipeline (windows, blending, fusion) of its spec.
 class Model {
@@ -70,11 +61,9 @@ std::string describe(const ModelShape& shape);
 // The compiled spec for `shape`, or nullptr and a one-line reason in `error`.
 std::unique_ptr<Model> make_model(const ModelShape& shape, std::string& error);
 
-// Per-shape factories, one translation unit each (compile time and memory stay per file).
-std::unique_ptr<Model> make_authors_add(int gamma_num, int gamma_den);
-std::unique_ptr<Model> make_authors_none(int gamma_num, int gamma_den);
-std::unique_ptr<Model> make_paper_add(int gamma_num, int gamma_den);
-std::unique_ptr<Model> make_paper_none(int gamma_num, int gamma_den);
-std::unique_ptr<Model> make_distribution(HeadKind head, int components, int depth);  // nullptr if not compiled
+// The model of `shape` if family Family (table1.hpp) has its spec, else nullptr: defined in
+// model_impl.hpp, instantiated in one translation unit per family (models_*.cpp).
+template <SpecFamily Family>
+std::unique_ptr<Model> make_family_model(const ModelShape& shape);
 
 }  // namespace hallucinate::cli

@@ -64,12 +64,10 @@ class ModelImpl final : public Model {
   typename Net::Workspace ws_net_{};
 };
 
-// The Table I gammas for one (N, skip) family; nullptr for any other gamma.
-template <template <class> class SpecOf>
-std::unique_ptr<Model> make_family(ModelShape shape) {
+template <SpecFamily Family>
+std::unique_ptr<Model> make_family_model(const ModelShape& shape) {
   std::unique_ptr<Model> model;
-  with_table1_gamma(shape.gamma_num, shape.gamma_den,
-                    [&](auto gamma) { model = std::make_unique<ModelImpl<SpecOf<decltype(gamma)>>>(shape); });
+  with_family_spec<Family>(shape, [&](auto spec) { model = std::make_unique<ModelImpl<decltype(spec)>>(shape); });
   return model;
 }
 

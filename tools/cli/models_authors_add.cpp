@@ -3,11 +3,6 @@
 
 namespace hallucinate::cli {
 
-template <class Gamma>
-using authors_add_spec = Table1Spec<126, Skip::add, Gamma>;
-
-std::unique_ptr<Model> make_authors_add(int gamma_num, int gamma_den) {
-  return make_family<authors_add_spec>(ModelShape{126, Skip::add, gamma_num, gamma_den});
-}
+template std::unique_ptr<Model> make_family_model<SpecFamily::authors_add>(const ModelShape&);
 
 }  // namespace hallucinate::cli

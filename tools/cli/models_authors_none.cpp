@@ -3,11 +3,6 @@
 
 namespace hallucinate::cli {
 
-template <class Gamma>
-using authors_none_spec = Table1Spec<126, Skip::none, Gamma>;
-
-std::unique_ptr<Model> make_authors_none(int gamma_num, int gamma_den) {
-  return make_family<authors_none_spec>(ModelShape{126, Skip::none, gamma_num, gamma_den});
-}
+template std::unique_ptr<Model> make_family_model<SpecFamily::authors_none>(const ModelShape&);
 
 }  // namespace hallucinate::cli

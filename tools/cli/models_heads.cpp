@@ -5,16 +5,6 @@
 
 namespace hallucinate::cli {
 
-std::unique_ptr<Model> make_distribution(HeadKind head, int components, int depth) {
-  const ModelShape shape{126, Skip::add, 2, 1, head, components, depth};
-  if (head == HeadKind::laplace && components == 1 && depth == LaplaceSpec::depth)
-    return std::make_unique<ModelImpl<LaplaceSpec>>(shape);
-  if (head == HeadKind::laplace_mixture && components == MixtureSpec::head::components && depth == MixtureSpec::depth)
-    return std::make_unique<ModelImpl<MixtureSpec>>(shape);
-  if (head == HeadKind::laplace_mixture && components == DeepMixtureSpec::head::components &&
-      depth == DeepMixtureSpec::depth)
-    return std::make_unique<ModelImpl<DeepMixtureSpec>>(shape);
-  return nullptr;
-}
+template std::unique_ptr<Model> make_family_model<SpecFamily::heads>(const ModelShape&);
 
 }  // namespace hallucinate::cli

@@ -3,11 +3,6 @@
 
 namespace hallucinate::cli {
 
-template <class Gamma>
-using paper_none_spec = Table1Spec<128, Skip::none, Gamma>;
-
-std::unique_ptr<Model> make_paper_none(int gamma_num, int gamma_den) {
-  return make_family<paper_none_spec>(ModelShape{128, Skip::none, gamma_num, gamma_den});
-}
+template std::unique_ptr<Model> make_family_model<SpecFamily::paper_none>(const ModelShape&);
 
 }  // namespace hallucinate::cli

@@ -30,21 +30,19 @@ std::string describe(const ModelShape& s) {
 }
 
 std::unique_ptr<Model> make_model(const ModelShape& shape, std::string& error) {
-  std::unique_ptr<Model> m;
-  if (shape.head != HeadKind::point) {
-    if (shape.beams == 126 && shape.skip == Skip::add && shape.gamma_num == 2 && shape.gamma_den == 1)
-      m = make_distribution(shape.head, shape.components, shape.depth);
-    if (!m)
-      error = "no compiled network for " + describe(shape) +
-              " (distributional heads: 126 beams, skip add, gamma 2, laplace or a mixture of 2; the mixture also "
-              "with 5 levels, channels 16,32,64,128,256)";
-    return m;
-  }
-  if (shape.beams == 126) m = shape.skip == Skip::add ? make_authors_add(shape.gamma_num, shape.gamma_den)
-                                                      : make_authors_none(shape.gamma_num, shape.gamma_den);
-  else if (shape.beams == 128) m = shape.skip == Skip::add ? make_paper_add(shape.gamma_num, shape.gamma_den)
-                                                           : make_paper_none(shape.gamma_num, shape.gamma_den);
-  if (!m) error = "no compiled network for " + describe(shape) + " (Table I: 126 or 128 beams, skip add|none, gamma " + table1_gammas_text + ")";
+  std::unique_ptr<Model> m = make_family_model<SpecFamily::heads>(shape);
+  if (!m) m = make_family_model<SpecFamily::authors_add>(shape);
+  if (!m) m = make_family_model<SpecFamily::authors_none>(shape);
+  if (!m) m = make_family_model<SpecFamily::paper_add>(shape);
+  if (!m) m = make_family_model<SpecFamily::paper_none>(shape);
+  if (m) return m;
+  if (shape.head != HeadKind::point)
+    error = "no compiled network for " + describe(shape) +
+            " (distributional heads: 126 beams, skip add, gamma 2, laplace or a mixture of 2; the mixture also "
+            "with 5 levels, channels 16,32,64,128,256)";
+  else
+    error = "no compiled network for " + describe(shape) + " (Table I: 126 or 128 beams, skip add|none, gamma " +
+            table1_gammas_text + ")";
   return m;
 }
 

@@ -79,29 +79,39 @@ inline bool file_exists(const std::string& path) {
   return f != nullptr;
 }
 
+// The compiled specs these programs are built with (table1.hpp's with_family_spec): the authors'
+// N = 126 in every Table I configuration and with the distributional heads, and the paper's N = 128
+// where HALLUCINATE_TRAIN_PAPER_SHAPE is defined. Calls f(Spec{}); false if `shape` has none.
+template <class F>
+bool with_built_spec(const ModelShape& shape, F&& f) {
+  if (with_family_spec<SpecFamily::authors_add>(shape, f) || with_family_spec<SpecFamily::authors_none>(shape, f) ||
+      with_family_spec<SpecFamily::heads>(shape, f))
+    return true;
+#ifdef HALLUCINATE_TRAIN_PAPER_SHAPE
+  return with_family_spec<SpecFamily::paper_add>(shape, f) || with_family_spec<SpecFamily::paper_none>(shape, f);
+#else
+  return false;
+#endif
+}
+
 // Calls f(Spec{}) for the float Table I spec with these settings (the authors' N = 126 shape, or the
 // paper's N = 128 where built in), or throws a Failure naming what is not supported.
 template <class F>
 void with_spec(int beams, const std::string& skip, const std::string& gamma, F&& f) {
   if (skip != "add" && skip != "none") throw Failure("skip must be 'add' or 'none', not '" + skip + "'", 2);
-  const bool add = skip == "add";
-  auto with_beams = [&](auto n) {
-    constexpr int N = decltype(n)::value;
-    double g = 0;
-    int num = 0, den = 0;
-    if (!io::detail::parse_ratio(gamma, g) || !table1_gamma_of(g, num, den))
-      throw Failure(std::string("gamma must be ") + table1_gammas_text + " (Table I), not '" + gamma + "'", 2);
-    with_table1_gamma(num, den, [&](auto ratio) {
-      using G = decltype(ratio);
-      if (add) f(Table1Spec<N, Skip::add, G>{});
-      else f(Table1Spec<N, Skip::none, G>{});
-    });
-  };
-  if (beams == 126) return with_beams(std::integral_constant<int, 126>{});
 #ifdef HALLUCINATE_TRAIN_PAPER_SHAPE
-  if (beams == 128) return with_beams(std::integral_constant<int, 128>{});
+  const bool built = beams == 126 || beams == 128;
+#else
+  const bool built = beams == 126;
 #endif
-  throw Failure("the data has " + std::to_string(beams) + " beams; this program is built for the authors' 126", 1);
+  if (!built)
+    throw Failure("the data has " + std::to_string(beams) + " beams; this program is built for the authors' 126", 1);
+  double g = 0;
+  int num = 0, den = 0;
+  if (!io::detail::parse_ratio(gamma, g) || !table1_gamma_of(g, num, den))
+    throw Failure(std::string("gamma must be ") + table1_gammas_text + " (Table I), not '" + gamma + "'", 2);
+  if (!with_built_spec(ModelShape{beams, skip == "add" ? Skip::add : Skip::none, num, den}, f))
+    throw Failure("no compiled network for " + std::to_string(beams) + " beams, skip " + skip + ", gamma " + gamma, 1);
 }
 
 // The heads the programs train and evaluate: the point head in every Table I configuration, and
@@ -134,9 +144,10 @@ void with_head_spec(int beams, const std::string& skip, const std::string& gamma
     throw Failure("the " + head + " head is built for skip add and gamma 2 only, not skip " + skip + ", gamma " + gamma, 2);
   if (beams != 126)
     throw Failure("the data has " + std::to_string(beams) + " beams; the " + head + " head is built for the authors' 126", 1);
-  if (head == "laplace") f(LaplaceSpec{});
-  else if (head == "mixture2_deep") f(DeepMixtureSpec{});
-  else f(MixtureSpec{});
+  const ModelShape shape = head == "laplace"         ? shape_of<LaplaceSpec>()
+                           : head == "mixture2_deep" ? shape_of<DeepMixtureSpec>()
+                                                     : shape_of<MixtureSpec>();
+  if (!with_built_spec(shape, f)) throw Failure("no compiled network for the " + head + " head", 1);
 }
 
 template <class F>
