@@ -10,6 +10,8 @@
 
 #include <hallucinate/scan/scan.hpp>
 
+#include "../support/lasers.hpp"
+
 using namespace hallucinate;
 using namespace hallucinate::scan;
 
@@ -17,24 +19,9 @@ namespace {
 using H = Hallucinator<DefaultSpec, 2048, 3>;
 using Net = Network<DefaultSpec>;
 
-ScanGeometry laser(int count, double increment_deg, double first_deg, float range_max = 29.5f) {
-  ScanGeometry g;
-  g.count = count;
-  g.angle_min = static_cast<float>(first_deg * degrees);
-  g.angle_increment = static_cast<float>(increment_deg * degrees);
-  g.angle_max = static_cast<float>((first_deg + (count - 1) * increment_deg) * degrees);
-  g.range_min = 0.05f;
-  g.range_max = range_max;
-  return g;
-}
+using test::laser;
 
-std::vector<float> random_ranges(int count, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> r(0.2f, 25.0f);
-  std::vector<float> v(static_cast<std::size_t>(count));
-  for (float& x : v) x = r(rng);
-  return v;
-}
+std::vector<float> random_ranges(int count, unsigned seed) { return test::random_ranges(count, seed, 0.2f, 25.0f); }
 
 // Runs the front end on an unloaded network (it outputs zeros): only the grid input matters here.
 struct Rig {

@@ -16,6 +16,7 @@
 
 #include "../support/files.hpp"
 #include "../support/golden_network.hpp"
+#include "../support/lasers.hpp"
 #include "room.hpp"
 
 using namespace hallucinate;
@@ -34,17 +35,7 @@ struct Rig {
   std::unique_ptr<H::Workspace> ws = std::make_unique<H::Workspace>();
 };
 
-ScanGeometry laser(int count, double increment_deg, double first_deg, float range_min = 0.05f,
-                   float range_max = 29.5f) {
-  ScanGeometry g;
-  g.count = count;
-  g.angle_min = static_cast<float>(first_deg * degrees);
-  g.angle_increment = static_cast<float>(increment_deg * degrees);
-  g.angle_max = static_cast<float>((first_deg + (count - 1) * increment_deg) * degrees);
-  g.range_min = range_min;
-  g.range_max = range_max;
-  return g;
-}
+using test::laser;
 
 // The room seen by a laser at (x, y) with yaw, with every kind of special reading mixed in.
 std::vector<float> room_scan(const ScanGeometry& g, double yaw, unsigned seed, double x = 0.3, double y = -0.2) {

@@ -17,6 +17,7 @@
 
 #include "../support/files.hpp"
 #include "../support/golden_network.hpp"
+#include "../support/lasers.hpp"
 #include "room.hpp"
 
 using namespace hallucinate;
@@ -30,16 +31,7 @@ static_assert(std::is_empty_v<H::Windows>, "a ring Hallucinator must not hold a 
 
 const RingNet& ring_network() { return test::golden_network<DefaultRingSpec>(); }
 
-ScanGeometry s300() {
-  ScanGeometry g;
-  g.count = 541;
-  g.angle_min = static_cast<float>(-135.0 * degrees);
-  g.angle_increment = static_cast<float>(0.5 * degrees);
-  g.angle_max = static_cast<float>(135.0 * degrees);
-  g.range_min = 0.05f;
-  g.range_max = 29.5f;
-  return g;
-}
+ScanGeometry s300() { return test::laser(541, 0.5, -135.0); }
 
 struct Robot {
   Laser lasers[3] = {{s300(), 0.0}, {s300(), 120.0 * degrees}, {s300(), -120.0 * degrees}};

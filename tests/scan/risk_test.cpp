@@ -16,6 +16,7 @@
 #include <hallucinate/scan/scan.hpp>
 
 #include "../support/counting_new.hpp"
+#include "../support/lasers.hpp"
 
 using namespace hallucinate;
 using namespace hallucinate::scan;
@@ -42,31 +43,11 @@ std::unique_ptr<Network<S>> random_network(unsigned seed) {
   return net;
 }
 
-ScanGeometry window_laser() {  // exactly one window at the training resolution
-  ScanGeometry g;
-  g.count = 126;
-  g.angle_increment = static_cast<float>(0.5 * degrees);
-  g.angle_min = static_cast<float>(-31.25 * degrees);
-  g.angle_max = g.angle_min + 125 * g.angle_increment;
-  g.range_min = 0.05f;
-  g.range_max = 29.5f;
-  return g;
-}
-ScanGeometry s300() {
-  ScanGeometry g = window_laser();
-  g.count = 541;
-  g.angle_min = static_cast<float>(-135.0 * degrees);
-  g.angle_max = g.angle_min + 540 * g.angle_increment;
-  return g;
-}
+// Exactly one window at the training resolution, and a SICK S300.
+ScanGeometry window_laser() { return test::laser(126, 0.5, -31.25); }
+ScanGeometry s300() { return test::laser(541, 0.5, -135.0); }
 
-std::vector<float> scan_of(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> r(0.3f, 12.0f);
-  std::vector<float> v(static_cast<std::size_t>(n));
-  for (float& x : v) x = r(rng);
-  return v;
-}
+std::vector<float> scan_of(int n, unsigned seed) { return test::random_ranges(n, seed, 0.3f, 12.0f); }
 
 template <class S>
 struct Rig {
