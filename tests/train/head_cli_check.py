@@ -3,7 +3,7 @@
 data). Fails (non-zero exit, a line per failure) when: a bad --head, --loss or --quantile, a loss the
 head cannot use, or an --init file of another model is not refused with one error line, its exit
 status and no output file; a mixture fine-tuned from a point model does not state its head and loss;
-hallucinate-eval does not print the NLL and calibration lines, or its --calibration CSV lacks the
+--init without --head does not keep the file's head; hallucinate-eval does not print the NLL and calibration lines, or its --calibration CSV lacks the
 grid; a pinball model's evaluation does not give its level's calibration; tools/train/reliability.py
 does not draw the diagram."""
 import argparse
@@ -121,7 +121,7 @@ def main():
         (["--head", "laplace", "--gamma", "1/2"], 2, "skip add and gamma 2 only"),
         (["--head", "laplace", "--init", out("point_none.safetensors")], 1, "skip none, this run add"),
         (["--head", "mixture2", "--init", out("laplace.safetensors")], 1, "is a laplace model"),
-        (["--init", out("mixture.safetensors")], 1, "is a mixture2 model"),
+        (["--head", "point", "--init", out("mixture.safetensors")], 1, "is a mixture2 model"),
         (["--head", "laplace", "--init", os.path.join(data, "train_x.npy")], 1, "train_x.npy"),
     ]
     for i, (extra, code, words) in enumerate(cases):
@@ -130,6 +130,13 @@ def main():
         check(p.stderr.count("\n") == 1 and "error:" in p.stderr and words in p.stderr,
               f"{extra}: stderr not one error line with '{words}': {p.stderr!r}")
         check(not os.path.exists(name) and not os.path.exists(name + ".tmp"), f"{extra}: output file left behind")
+    # 5. --init without --head fine-tunes the file's own head (a mixture stays a mixture).
+    run([a.train, "--data", data, "--quiet", "--epochs", "1", "--init", out("mixture.safetensors"), "--out", out("again.safetensors")])
+    if os.path.exists(out("again.safetensors")):
+        _, started = load_file(out("mixture.safetensors"))
+        _, again = load_file(out("again.safetensors"))
+        check(again.get("head") == started.get("head") and again.get("components") == started.get("components"),
+              f"--init without --head: head {again.get('head')}/{again.get('components')}, the file's {started.get('head')}/{started.get('components')}")
     if failures:
         print(f"{len(failures)} failure(s)")
         sys.exit(1)
