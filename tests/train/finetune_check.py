@@ -2,7 +2,7 @@
 """The fine-tuning pipeline end to end on a tiny simulated drive (docs/finetune.md): hallucinate-sim
 record, hallucinate-label, tools/train/finetune.sh. Fails (non-zero exit, a line per failure) when: a
 recording the labeller cannot read (no folder, a missing key, a laser off the model's 0.5 degree grid,
---labels truth without truth.npy) is not refused with one error line and no output folder; the labels
+a rate of 0, a NaN pose, --labels truth without truth.npy) is not refused with one error line and no output folder; the labels
 lack a label mask with both labelled and unlabelled beams, or labels.txt its figures; finetune.sh
 does not write a model that hallucinate-eval loads, that says it was trained with a label mask, and
 that differs from the model it started from."""
@@ -56,7 +56,14 @@ def main():
         f.writelines(line if not line.startswith("laser_angle_increment") else "laser_angle_increment 0.017453292519943295\n"
                      for line in open(os.path.join(w("rec"), "recording.txt")))
     one_line_error(run([label, broken, "--out", w("bad")], expect=1), "1 degree laser", "0.5 degree")
+    with open(os.path.join(broken, "recording.txt"), "w") as f:
+        f.writelines(line if not line.startswith("rate_hz") else "rate_hz 0\n" for line in open(os.path.join(w("rec"), "recording.txt")))
+    one_line_error(run([label, broken, "--out", w("bad")], expect=1), "rate 0", "rate_hz")
     shutil.copyfile(os.path.join(w("rec"), "recording.txt"), os.path.join(broken, "recording.txt"))
+    poses = np.load(os.path.join(w("rec"), "poses.npy"))
+    poses[3, 1] = np.nan
+    np.save(os.path.join(broken, "poses.npy"), poses)
+    one_line_error(run([label, broken, "--out", w("bad"), "--accumulate", "10"], expect=1), "NaN pose", "frame 3")
     os.remove(os.path.join(broken, "truth.npy"))
     one_line_error(run([label, broken, "--out", w("bad"), "--labels", "truth"], expect=1), "no truth", "truth.npy")
     check(not os.path.exists(w("bad")), "a refused recording left an output folder")

@@ -108,6 +108,10 @@ int run(int argc, char** argv) {
   map.min_points = static_cast<std::uint32_t>(a.integer("--min-points", 3, 1, 1000000));
   if (accumulate > 0) {
     poses = read(dir + "/poses.npy", r.frames, 3);
+    for (std::size_t i = 0; i < poses.values.size(); ++i)
+      if (!std::isfinite(poses.values[i]) || std::fabs(poses.values[i]) > 1e6)
+        throw Failure(dir + "/poses.npy: frame " + std::to_string(i / 3) + " has a pose value " + std::to_string(poses.values[i]) +
+                      " (need finite metres and radians)");
     for (std::size_t f = 0; f < r.frames; ++f)
       map.add(static_cast<std::uint32_t>(f), {depth.values.data() + f * depth.cols, r.depth_width, r.depth_height, 0}, r.camera,
               pose_of(f), o.band);

@@ -112,6 +112,8 @@ inline RecordingInfo parse_recording(std::istream& in, const std::string& path) 
   if (!seen.empty())
     throw std::runtime_error(path + ":" + std::to_string(seen.begin()->second.second) + ": unknown key '" + seen.begin()->first + "'");
   if (r.frames == 0) throw std::runtime_error(path + ": frames must be at least 1");
+  if (!(r.rate > 0) || std::isinf(r.rate)) throw std::runtime_error(path + ": rate_hz must be a positive number");
+  if (r.laser_beams == 0) throw std::runtime_error(path + ": laser_beams must be at least 1");
   if (r.depth_width == 0 || r.depth_height == 0) throw std::runtime_error(path + ": depth_width and depth_height must be at least 1");
   if (!(r.range_max > 0)) throw std::runtime_error(path + ": laser_range_max must be positive");
   return r;
