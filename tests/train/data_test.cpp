@@ -13,27 +13,14 @@
 #include <hallucinate/train/augment.hpp>
 #include <hallucinate/train/dataset.hpp>
 
+#include "../support/npy.hpp"
+
 namespace {
 using namespace hallucinate;
+using test::write_npy;
 
 std::string temp_path(const std::string& name) { return std::string(HALLUCINATE_GOLDEN_DIR) + "/train_data_test_" + name; }
 
-// A .npy file as numpy writes it (version 1.0), with a chosen descr and shape text.
-void write_npy(const std::string& path, const std::string& descr, const std::string& shape, const void* data,
-               std::size_t bytes, std::size_t drop = 0) {
-  std::string dict = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape + ", }";
-  dict.append((64 - (10 + dict.size() + 1) % 64) % 64, ' ');
-  dict += '\n';
-  std::string head("\x93NUMPY\x01\x00", 8);
-  head += static_cast<char>(dict.size() & 0xff);
-  head += static_cast<char>(dict.size() >> 8);
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  REQUIRE(f);
-  std::fwrite(head.data(), 1, head.size(), f);
-  std::fwrite(dict.data(), 1, dict.size(), f);
-  std::fwrite(data, 1, bytes - drop, f);
-  std::fclose(f);
-}
 }  // namespace
 
 TEST_CASE("preprocessing is the run-time front end's: NaN and +inf are max range, then scale and clamp") {

@@ -11,6 +11,8 @@
 
 #include <hallucinate/train/trainer.hpp>
 
+#include "../support/npy.hpp"
+
 namespace {
 using namespace hallucinate;
 using Net = AuthorsSpec<Skip::add, std::ratio<2>, float>;
@@ -18,19 +20,7 @@ using Net = AuthorsSpec<Skip::add, std::ratio<2>, float>;
 std::string temp_path(const std::string& name) { return std::string(HALLUCINATE_GOLDEN_DIR) + "/label_mask_test_" + name; }
 
 void write_npy(const std::string& path, const std::vector<float>& v, std::size_t rows, std::size_t cols) {
-  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(rows) + ", " +
-                     std::to_string(cols) + "), }";
-  dict.append((64 - (10 + dict.size() + 1) % 64) % 64, ' ');
-  dict += '\n';
-  std::string head("\x93NUMPY\x01\x00", 8);
-  head += static_cast<char>(dict.size() & 0xff);
-  head += static_cast<char>(dict.size() >> 8);
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  REQUIRE(f);
-  std::fwrite(head.data(), 1, head.size(), f);
-  std::fwrite(dict.data(), 1, dict.size(), f);
-  std::fwrite(v.data(), sizeof(float), v.size(), f);
-  std::fclose(f);
+  test::write_npy(path, "<f4", "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")", v.data(), v.size() * sizeof(float));
 }
 
 constexpr int pairs = 64, beams = Net::beams;

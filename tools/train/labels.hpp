@@ -15,6 +15,7 @@
 #include <hallucinate/groundtruth/depth_projection.hpp>
 #include <hallucinate/numbers.hpp>
 
+#include "hallucinate_sim/geometry.hpp"
 #include "hallucinate_sim/recording.hpp"
 
 namespace hallucinate::labels {
@@ -35,13 +36,6 @@ struct Pairs {
   std::vector<float> x, y, mask;
 };
 
-// An angle in (-pi, pi].
-inline double wrap_pi(double a) {
-  a = std::fmod(a + pi, two_pi);
-  if (a <= 0) a += two_pi;
-  return a - pi;
-}
-
 // Beams whose whole width lies inside the camera's horizontal field of view (the row through the
 // principal point: a pitched camera sees a little wider below it, never narrower).
 inline std::vector<char> camera_view(const sim::RecordingInfo& r) {
@@ -53,7 +47,7 @@ inline std::vector<char> camera_view(const sim::RecordingInfo& r) {
   std::vector<char> in(r.laser_beams, 0);
   for (std::size_t i = 0; i < r.laser_beams; ++i) {
     const double centre = r.laser_angle_min + static_cast<double>(i) * r.laser_angle_increment - r.camera.mount.yaw;
-    const double a = wrap_pi(centre - 0.5 * r.laser_angle_increment), b = wrap_pi(centre + 0.5 * r.laser_angle_increment);
+    const double a = sim::wrap_angle(centre - 0.5 * r.laser_angle_increment), b = sim::wrap_angle(centre + 0.5 * r.laser_angle_increment);
     in[i] = a >= right && b <= left && a <= b;
   }
   return in;
