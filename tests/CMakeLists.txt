@@ -36,6 +36,9 @@ option(HALLUCINATE_TEST_NATIVE_VARIANTS "Also build the parity tests with -march
 if(NOT HALLUCINATE_TEST_NATIVE_VARIANTS)
   set(HALLUCINATE_HAS_MARCH_NATIVE OFF)
 endif()
+# The tests that check what many training steps achieve (a statistical effect, not a memory
+# property); the sanitizer stage turns them off: the same kernels run there in the parity tests.
+option(HALLUCINATE_TEST_TRAINING_EFFECTS "Run the many-step training-effect test cases" ON)
 
 # train/ first: train_parity_test is the longest compile and, under the sanitizers, the longest
 # test. Defined first, a parallel build and ctest start it first and overlap it with the rest

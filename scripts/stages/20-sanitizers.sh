@@ -5,6 +5,8 @@
 # back): their biggest units (tools/train's train_main.cpp, eval_main.cpp) took over 40 minutes each
 # to compile under ASan on the shared 2-core machine, which no CI budget holds; with them go the
 # tests that need a tool (tests/cli, tests/embed, tools/sim's sim_tests).
+# train_head_training_test runs without its two 500-step NLL trainings (HALLUCINATE_TEST_TRAINING_EFFECTS=OFF):
+# they check a statistical effect, took 288 s here, and their kernels run here in train_head_parity_test.
 # The same build counts line coverage (gcc --coverage; one instrumented build instead of two): after
 # the tests, lcov reports the lines of include/hallucinate/ they ran, per file, in
 # build/asan/coverage.txt, and the stage fails below HALLUCINATE_COVERAGE_MIN (default 95) percent.
@@ -26,7 +28,7 @@ flags="$flags --coverage -fprofile-update=single"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$flags" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined --coverage" -DHALLUCINATE_BUILD_BENCHMARKS=OFF \
       -DHALLUCINATE_BUILD_TOOLS="${HALLUCINATE_ASAN_TOOLS:-OFF}" -DHALLUCINATE_BUILD_EXAMPLES="${HALLUCINATE_ASAN_TOOLS:-OFF}" \
-      -DHALLUCINATE_TEST_NATIVE_VARIANTS=OFF
+      -DHALLUCINATE_TEST_NATIVE_VARIANTS=OFF -DHALLUCINATE_TEST_TRAINING_EFFECTS=OFF
 cmake --build "$build" -j"$jobs"
 # The -march=native copies of the parity tests (parity_test_native, ring_test_native,
 # train_parity_test_native) are left out: the same code as their portable builds, which run here,

@@ -89,3 +89,9 @@ endif()
 # The distributional heads trained in C++: NLL lowers the loss and calibrates; --init from a point
 # model; the calibration count.
 hallucinate_test(train_head_training_test train/head_training_test.cpp)
+if(NOT HALLUCINATE_TEST_TRAINING_EFFECTS)
+  # Its two 500-step NLL trainings took 288 s of the sanitizer stage (ASan, -O1); the rest still runs.
+  set_tests_properties(train_head_training_test PROPERTIES DISABLED ON)
+  add_test(NAME train_head_training_test_short
+           COMMAND train_head_training_test "--test-case-exclude=NLL training*")
+endif()
