@@ -3,11 +3,14 @@
 // into the three lasers' scans. Three ways, in the same run as the single scan:
 //   BM_Ring360/cores:1  the ring network (ring.hpp), one pass round the circle, this thread only;
 //   BM_Ring360/cores:2  the same split over two cores (SecondCore); its time is wall time;
+//   BM_Ring360Busy      both again with another process spinning all the while (the second core
+//                       is not ours): two cores must not be slower than one;
 //   BM_Ring360Windows   126-beam windows with half-window overlap and blending (the window spec);
 //   BM_RingNetwork      the ring network alone, on one core and on two;
 //   BM_WindowNetwork    one 126-beam window on two cores (BM_SingleScan is the same on one).
 #include <benchmark/benchmark.h>
 
+#include <csignal>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -19,6 +22,12 @@
 
 #include "../tests/support/files.hpp"
 #include "peak.hpp"
+
+#if defined(__unix__)
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#endif
 
 namespace hallucinate::bench {
 namespace {
@@ -65,8 +74,34 @@ const Network<S>& network() {
   return *net;
 }
 
+// Another process that keeps one core busy while it lives (a planner, a driver, a compiler).
+class BusyProcess {
+ public:
+  BusyProcess() {
+#if defined(__unix__)
+    pid_ = fork();
+    if (pid_ == 0) {
+      volatile unsigned long spin = 0;
+      for (;;) spin = spin + 1;
+    }
+#endif
+  }
+  ~BusyProcess() {
+#if defined(__unix__)
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+#endif
+  }
+  bool running() const { return pid_ > 0; }
+
+ private:
+  long pid_ = -1;
+};
+
 template <class S>
-void run(benchmark::State& state, bool two_cores) {
+void run(benchmark::State& state, bool two_cores, bool busy = false) {
   using H = scan::Hallucinator<S, 2048, lasers, 2>;
   auto robot = std::make_unique<Robot>();
   auto h = std::make_unique<H>(network<S>());
@@ -80,6 +115,12 @@ void run(benchmark::State& state, bool two_cores) {
   }
   std::unique_ptr<SecondCore> second = two_cores ? std::make_unique<SecondCore>() : nullptr;
   scan::OneCore here;
+  std::unique_ptr<BusyProcess> other = busy ? std::make_unique<BusyProcess>() : nullptr;
+  if (other && !other->running()) {
+    state.SkipWithError("could not start the competing process");
+    return;
+  }
+  const unsigned long took_before = second ? second->caller_took_helper_half() : 0;
   const double start = cpu_seconds();
   for (auto _ : state) {
     if (second) {
@@ -94,7 +135,11 @@ void run(benchmark::State& state, bool two_cores) {
   const double passes = S::ring ? 1.0 : double(h->windows().count);
   state.counters["network_passes"] = passes;
   state.counters["ring_beams"] = h->grid().beams;
-  if (!two_cores) {
+  if (second) {  // the share of scans whose helper half the caller computed (the helper not started)
+    state.counters["caller_took"] =
+        double(second->caller_took_helper_half() - took_before) / double(state.iterations());
+  }
+  if (!two_cores && !busy) {
     const double gflops = double(state.iterations()) * passes * 2.0 * double(S::multiply_adds()) / cpu * 1e-9;
     state.counters["GFLOPs"] = gflops;
     state.counters["efficiency"] = gflops / measured_peak_gflops();
@@ -105,6 +150,10 @@ void BM_Ring360(benchmark::State& state) { run<DefaultRingSpec>(state, state.ran
 BENCHMARK(BM_Ring360)->ArgName("cores")->Arg(1)->Unit(benchmark::kMicrosecond);
 // Two threads: the latency is wall time (the caller's CPU time would hide a late helper).
 BENCHMARK(BM_Ring360)->ArgName("cores")->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+void BM_Ring360Busy(benchmark::State& state) { run<DefaultRingSpec>(state, state.range(0) == 2, true); }
+BENCHMARK(BM_Ring360Busy)->ArgName("cores")->Arg(1)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Ring360Busy)->ArgName("cores")->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 void BM_Ring360Windows(benchmark::State& state) { run<DefaultSpec>(state, false); }
 BENCHMARK(BM_Ring360Windows)->Unit(benchmark::kMicrosecond);

@@ -3,8 +3,11 @@
 // core. Set-up (the constructor starts the thread) allocates; infer() and hallucinate() do not, and
 // give the same bits as Network::infer. The halves share nothing but the input and the output: each
 // recomputes the halo rows it needs, so the two threads meet only at the start and at the end of an
-// inference. A partner that is late (descheduled on a busy machine) makes the other yield its core
-// instead of burning it. Between scans the helper spins for `idle_spin` and then sleeps on a
+// inference. The helper's half goes to whichever thread claims it first: a caller that has finished
+// its own half and finds the helper's unclaimed (the helper descheduled, e.g. by another process on
+// the second core) computes it itself, so two cores never take longer than one plus the claim; only
+// a helper that has claimed its half is waited for, and then by yielding, not burning, the core.
+// Between scans the helper spins for `idle_spin` and then sleeps on a
 // condition variable, so it costs no core at 25 Hz; waking it takes the kernel's wake-up latency,
 // which the caller can hide by calling wake() when a scan is expected.
 #pragma once
@@ -58,6 +61,10 @@ class SecondCore {
   }
   // The helper thread, e.g. to give it the control loop's real-time priority (pthread_setschedparam).
   std::thread::native_handle_type helper_thread() { return helper_.native_handle(); }
+  // How many inferences so far found the helper not started and ran both halves on the caller.
+  unsigned long caller_took_helper_half() const noexcept {
+    return caller_took_.value.load(std::memory_order_relaxed);
+  }
 
  private:
   using Counter = CacheLineCounter;
@@ -72,9 +79,11 @@ class SecondCore {
   }
 
   // The helper's half. Written by the caller before it bumps `ticket` on the same cache line, so the
-  // helper gets the job with the line that tells it there is one.
+  // helper gets the job with the line that tells it there is one. `claimed` is the last ticket whose
+  // helper half a thread has taken (compare-and-swap from ticket - 1: exactly one thread wins).
   struct alignas(64) Post {
     std::atomic<unsigned long> ticket{0};
+    std::atomic<unsigned long> claimed{0};
     void (*part)(const Post&) noexcept = nullptr;
     const void* net = nullptr;
     const void* in = nullptr;
@@ -104,7 +113,18 @@ class SecondCore {
     post_.ticket.store(ticket, std::memory_order_seq_cst);  // publishes the job
     if (sleeping_.load(std::memory_order_seq_cst)) notify();
     infer_part<0, 2>(net, in, in_scale, out, out_scale, split);
-    wait_until(finished_.value, ticket);
+    if (claim(ticket)) {
+      infer_part<1, 2>(net, in, in_scale, out, out_scale, split);  // the helper has not started: do its half
+      caller_took_.value.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      wait_until(finished_.value, ticket);
+    }
+  }
+
+  bool claim(unsigned long ticket) noexcept {
+    unsigned long expected = ticket - 1;
+    return post_.claimed.compare_exchange_strong(expected, ticket, std::memory_order_acq_rel,
+                                                 std::memory_order_acquire);
   }
 
   void notify() noexcept {
@@ -133,6 +153,7 @@ class SecondCore {
       }
       if (stop_.load(std::memory_order_acquire)) return;
       seen = post_.ticket.load(std::memory_order_acquire);
+      if (!claim(seen)) continue;  // the caller took this half; it reads no more of this job
       post_.part(post_);
       finished_.value.store(seen, std::memory_order_release);
     }
@@ -142,6 +163,7 @@ class SecondCore {
   Post post_;                 // the job handed to the helper, and how many so far
   Counter finished_;          // jobs the helper has finished
   Counter wakes_;             // wake() calls
+  Counter caller_took_;       // inferences whose helper half the caller computed
   std::atomic<bool> sleeping_{false}, stop_{false};
   std::mutex mutex_;
   std::condition_variable wake_;

@@ -4,7 +4,12 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <future>
 #include <memory>
 #include <random>
 #include <ratio>
@@ -15,6 +20,12 @@
 #include <hallucinate/parallel.hpp>
 
 #include "../support/files.hpp"
+
+#if defined(__unix__)
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
+#endif
 
 using namespace hallucinate;
 
@@ -244,6 +255,67 @@ TEST_CASE("one inference split over two threads gives infer's bits, for the ring
   cores.wake();
   check(*window, *window_ws, *window_split, 6);
 }
+
+#if defined(__unix__)
+namespace {
+// A signal that holds the thread it lands on until `helper_released`: the helper thread made as late
+// as a thread can be (descheduled for as long as we like), while the rest of the process runs.
+std::atomic<bool> helper_held{false}, helper_released{false};
+extern "C" void hold_this_thread(int) {
+  helper_held.store(true);
+  const timespec tick{0, 1000000};
+  while (!helper_released.load()) nanosleep(&tick, nullptr);
+}
+}  // namespace
+
+TEST_CASE("with the helper thread held, two cores take the helper's half on the caller and give infer's bits") {
+  static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+  auto ring = load<DefaultRingSpec>("ring_authors_add_g2");
+  auto ws = std::make_unique<Network<DefaultRingSpec>::Workspace>();
+  auto split = std::make_unique<SplitWorkspace<DefaultRingSpec, 2>>();
+  SecondCore cores;
+  struct sigaction action {};
+  action.sa_handler = hold_this_thread;
+  sigemptyset(&action.sa_mask);
+  struct sigaction previous {};
+  REQUIRE(sigaction(SIGUSR1, &action, &previous) == 0);
+  REQUIRE(pthread_kill(cores.helper_thread(), SIGUSR1) == 0);
+  while (!helper_held.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  constexpr int calls = 50;
+  const unsigned long took_before = cores.caller_took_helper_half();
+  // Before the caller could take the helper's half, this call waited for the held helper for ever:
+  // a watchdog turns that into a failure instead of a hung test.
+  auto held_calls = std::async(std::launch::async, [&] {
+    std::vector<float> x = random_ring(7), alone(720), halves(720);
+    bool same = true;
+    for (int rep = 0; rep < calls; ++rep) {
+      x[std::size_t(rep)] = float(rep % 5) / 4.0f;
+      ring->infer(x.data(), alone.data(), *ws);
+      cores.infer(*ring, x.data(), halves.data(), *split);
+      same = same && std::equal(alone.begin(), alone.end(), halves.begin());
+    }
+    return same;
+  });
+  if (held_calls.wait_for(std::chrono::seconds(60)) != std::future_status::ready) {
+    std::fprintf(stderr, "ring_test: SecondCore::infer waited for a helper thread that had not started\n");
+    std::_Exit(1);
+  }
+  CHECK(held_calls.get());
+  CHECK(cores.caller_took_helper_half() - took_before == calls);  // the held helper computed none
+  helper_released.store(true);
+  REQUIRE(sigaction(SIGUSR1, &previous, nullptr) == 0);
+  // Released, the helper takes its halves again (and the bits stay infer's).
+  std::vector<float> x = random_ring(8), alone(720), halves(720);
+  for (int rep = 0; rep < 200; ++rep) {
+    x[std::size_t(rep)] = float(rep % 3) / 2.0f;
+    ring->infer(x.data(), alone.data(), *ws);
+    cores.infer(*ring, x.data(), halves.data(), *split);
+    REQUIRE(std::equal(alone.begin(), alone.end(), halves.begin()));
+  }
+  MESSAGE("after release, the caller took " << cores.caller_took_helper_half() - took_before - calls
+                                            << " of 200 helper halves");
+}
+#endif
 
 TEST_CASE("a ring loads files made for its window shape and rejects others with a clear message") {
   auto ring = std::make_unique<Network<DefaultRingSpec>>();
