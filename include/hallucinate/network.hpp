@@ -14,6 +14,7 @@
 #include "layers/activation.hpp"
 #include "layers/conv_layer.hpp"
 #include "layers/guard.hpp"
+#include "layers/isa.hpp"
 #include "scan_traits.hpp"
 #include "spec.hpp"
 
@@ -115,6 +116,17 @@ class Network {
 
   // Split over several threads: infer_part in split.hpp.
 
+  // The instruction set the layers run (layers/isa.hpp): on x86 builds without AVX2 in their flags,
+  // the widest this CPU has (or HALLUCINATE_ISA's), chosen when the network is made; else
+  // Isa::native. use_isa picks another one the CPU has (false, nothing changed, if it has not); like
+  // loading, not while the network is in use.
+  simd::Isa isa() const noexcept { return isa_; }
+  bool use_isa(simd::Isa isa) noexcept {
+    if (!simd::cpu_has(isa)) return false;
+    isa_ = isa;
+    return true;
+  }
+
   // The range s that scales metres to [0, 1] (30 m for the paper's S300 lasers).
   scalar max_range() const noexcept { return max_range_; }
   // False until a loader has filled this network; an unloaded network outputs zeros.
@@ -140,7 +152,7 @@ class Network {
   void forward(const scalar* in, scalar in_scale, Workspace& ws) const noexcept {
     guard_input<scalar, beams>(in, in_scale, std::get<0>(ws.activations_).row(0));
     wrap_margins<0>(ws);
-    run_layer<0>(ws);
+    simd::run_with(isa_, [&](auto width) { run_layer<0, decltype(width)>(ws); });
   }
   void run(const scalar* in, scalar in_scale, scalar* out, scalar out_scale, Workspace& ws) const noexcept {
     forward(in, in_scale, ws);
@@ -152,23 +164,23 @@ class Network {
     }
   }
 
-  template <int l>
+  template <int l, class Wd>
   void run_layer(Workspace& ws) const noexcept {
     const auto& layer = std::get<l>(layers_);
     const scalar* x = std::get<l>(ws.activations_).row(0);
     constexpr LayerDescription d = S::layer(l);
     if constexpr (d.last) {
       static_assert(d.out_channels == S::head_channels, "hallucinate: the last layer gives the head's channels");
-      convolve<false, false>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
+      convolve<false, false, Wd>(layer, x, ws.raw_output_.data(), static_cast<const scalar*>(nullptr));
     } else {
       scalar* y = std::get<l + 1>(ws.activations_).row(0);
       if constexpr (d.skip_source >= 0) {
-        convolve<true, true>(layer, x, y, std::get<d.skip_source + 1>(ws.activations_).row(0));
+        convolve<true, true, Wd>(layer, x, y, std::get<d.skip_source + 1>(ws.activations_).row(0));
       } else {
-        convolve<true, false>(layer, x, y, static_cast<const scalar*>(nullptr));
+        convolve<true, false, Wd>(layer, x, y, static_cast<const scalar*>(nullptr));
       }
       wrap_margins<l + 1>(ws);
-      run_layer<l + 1>(ws);
+      run_layer<l + 1, Wd>(ws);
     }
   }
 
@@ -191,6 +203,7 @@ class Network {
   typename tuples::layers layers_{};
   scalar max_range_ = scalar(30);
   bool loaded_ = false;
+  simd::Isa isa_ = simd::chosen_isa();
 };
 
 // The one door through which a network's folded layers and settings are written: the loader

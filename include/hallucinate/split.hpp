@@ -139,7 +139,7 @@ struct SplitWorkspace {
 
 namespace detail {
 
-template <class S, int Part, int Parts, int l>
+template <class S, int Part, int Parts, int l, class Wd>
 void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) noexcept {
   using PL = part_layer<S, Part, Parts, l>;
   const auto& whole = net.template layer<l>();
@@ -148,7 +148,7 @@ void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) no
   constexpr LayerDescription d = S::layer(l);
   if constexpr (d.last) {
     static_assert(PL::out_channels == S::head_channels, "hallucinate: the last layer gives the head's channels");
-    convolve<false, false>(layer, x, ws.raw_output.data(), static_cast<decltype(x)>(nullptr));
+    convolve<false, false, Wd>(layer, x, ws.raw_output.data(), static_cast<decltype(x)>(nullptr));
   } else {
     auto* y = std::get<l + 1>(ws.activations).row(0);
     if constexpr (d.skip_source >= 0) {
@@ -156,11 +156,11 @@ void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) no
       // The skip adds the encoder's output row for row; the encoder's rows begin elsewhere in its frame.
       constexpr int shift = PL::out.lo - part_plan<S, Part, Parts>::output[std::size_t(e)].lo;
       const auto* add = std::get<e + 1>(ws.activations).row(shift);
-      convolve<true, true>(layer, x, y, add);
+      convolve<true, true, Wd>(layer, x, y, add);
     } else {
-      convolve<true, false>(layer, x, y, static_cast<decltype(x)>(nullptr));
+      convolve<true, false, Wd>(layer, x, y, static_cast<decltype(x)>(nullptr));
     }
-    run_part_layer<S, Part, Parts, l + 1>(net, ws);
+    run_part_layer<S, Part, Parts, l + 1, Wd>(net, ws);
   }
 }
 
@@ -189,7 +189,7 @@ void infer_part(const Network<S>& net, const typename S::scalar* in, typename S:
   } else {
     guard_input<T, hi - lo + 1>(in + lo, in_scale, x);
   }
-  detail::run_part_layer<S, Part, Parts, 0>(net, ws);
+  simd::run_with(net.isa(), [&](auto width) { detail::run_part_layer<S, Part, Parts, 0, decltype(width)>(net, ws); });
   using W = detail::PartWorkspace<S, Part, Parts>;
   if constexpr (is_distribution_head<typename S::head>) {
     decode_belief<typename S::head, T, W::count>(ws.raw_output.data(), out_scale, ws.belief);

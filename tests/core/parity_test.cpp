@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <ratio>
 #include <string>
@@ -21,12 +22,15 @@ struct Errors {
   double fast = 0, reference = 0, metres = 0;
 };
 
+// isa: the kernel's instruction set (layers/isa.hpp); every one this CPU has is checked below, so a
+// broken narrower path fails on a machine whose widest one is fine.
 template <class S>
-Errors compare_with_pytorch(const std::string& config) {
+Errors compare_with_pytorch(const std::string& config, simd::Isa isa = simd::chosen_isa()) {
   using Net = Network<S>;
   using T = typename S::scalar;
   auto net = std::make_unique<Net>();
   auto ws = std::make_unique<typename Net::Workspace>();
+  REQUIRE(net->use_isa(isa));
   const Status s = io::load_safetensors_file(test::golden(config + ".safetensors").c_str(), *net);
   REQUIRE_MESSAGE(s.ok(), s.message());
   REQUIRE(net->loaded());
@@ -60,16 +64,19 @@ Errors compare_with_pytorch(const std::string& config) {
       e.metres = std::max(e.metres, std::fabs(static_cast<double>(metres_out[i]) / net->max_range() - want));
     }
   }
-  MESSAGE(config << ": max abs error fast " << e.fast << ", reference " << e.reference << ", metres " << e.metres);
+  MESSAGE(config << " (" << std::string(simd::isa_name(isa)) << "): max abs error fast " << e.fast << ", reference " << e.reference << ", metres " << e.metres);
   return e;
 }
 
 template <class S>
 void check_float(const std::string& config) {
-  const Errors e = compare_with_pytorch<S>(config);
-  CHECK(e.fast <= 1e-5);
-  CHECK(e.reference <= 1e-5);
-  CHECK(e.metres <= 1e-5);
+  for (simd::Isa isa : simd::all_isas) {
+    if (!simd::cpu_has(isa)) continue;
+    const Errors e = compare_with_pytorch<S>(config, isa);
+    CHECK(e.fast <= 1e-5);
+    CHECK(e.reference <= 1e-5);
+    CHECK(e.metres <= 1e-5);
+  }
 }
 
 using half = std::ratio<1, 2>;
@@ -102,10 +109,13 @@ TEST_CASE("paper's shape (N=128) matches PyTorch within 1e-5") {
 }
 
 TEST_CASE("double precision matches PyTorch float64 within 1e-10") {
-  const Errors e = compare_with_pytorch<PaperSpec<Skip::add, two, double>>("paper_add_g2_f64");
-  CHECK(e.fast <= 1e-10);
-  CHECK(e.reference <= 1e-10);
-  CHECK(e.metres <= 1e-10);
+  for (simd::Isa isa : simd::all_isas) {
+    if (!simd::cpu_has(isa)) continue;
+    const Errors e = compare_with_pytorch<PaperSpec<Skip::add, two, double>>("paper_add_g2_f64", isa);
+    CHECK(e.fast <= 1e-10);
+    CHECK(e.reference <= 1e-10);
+    CHECK(e.metres <= 1e-10);
+  }
 }
 
 TEST_CASE("weights stored as F64 and F16 load, converted, and match PyTorch") {
@@ -124,3 +134,25 @@ TEST_CASE("a gamma or skip mode other than the golden's gives a different output
   const Errors wrong_skip = compare_with_pytorch<AuthorsSpec<Skip::none, two>>("authors_add_g2_nometa");
   CHECK(wrong_skip.fast > 1e-2);
 }
+
+#if HALLUCINATE_DISPATCH
+TEST_CASE("a network runs the widest instruction set the CPU has, or the one HALLUCINATE_ISA names") {
+  simd::Isa widest = simd::Isa::sse2;
+  for (simd::Isa isa : simd::all_isas)
+    if (simd::cpu_has(isa)) {
+      widest = isa;
+      break;
+    }
+  unsetenv("HALLUCINATE_ISA");
+  CHECK(Network<AuthorsSpec<>>().isa() == widest);
+  for (simd::Isa isa : simd::all_isas) {
+    if (!simd::cpu_has(isa)) continue;
+    setenv("HALLUCINATE_ISA", simd::isa_name(isa), 1);
+    CHECK(Network<AuthorsSpec<>>().isa() == isa);
+  }
+  setenv("HALLUCINATE_ISA", "avx1024", 1);  // unknown: ignored
+  CHECK(Network<AuthorsSpec<>>().isa() == widest);
+  unsetenv("HALLUCINATE_ISA");
+  CHECK(simd::cpu_has(simd::Isa::sse2));  // every x86-64 CPU: the path that is always there
+}
+#endif

@@ -50,80 +50,80 @@ constexpr Blocking choose_blocking(int count, int out_vectors, int registers) {
 
 #if HALLUCINATE_SIMD
 // Both block kernels' prologue: every accumulator of output vector v starts at its bias.
-template <int TB, int OB, class T, class L>
-HALLUCINATE_INLINE void start_with_bias(const L& layer, int v0, simd::vec<T> (&acc)[TB][OB]) noexcept {
-  constexpr int W = simd::lanes<T>;
+template <class Wd, int TB, int OB, class T, class L>
+HALLUCINATE_INLINE void start_with_bias(const L& layer, int v0, simd::vec<T, Wd> (&acc)[TB][OB]) noexcept {
+  constexpr int W = simd::lanes<T, Wd>;
   for (int v = 0; v < OB; ++v) {
-    const simd::vec<T> b = simd::load(layer.bias.data() + (v0 + v) * W);
+    const simd::vec<T, Wd> b = simd::load<Wd>(layer.bias.data() + (v0 + v) * W);
     for (int j = 0; j < TB; ++j) acc[j][v] = b;
   }
 }
 
 // And their epilogue: [relu], [+ the skip input], store at the phase's output rows.
-template <class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
-HALLUCINATE_INLINE void finish_block(simd::vec<T> (&acc)[TB][OB], int u0, int v0, T* y, const T* add) noexcept {
-  constexpr int W = simd::lanes<T>, Out = L::out_channels;
+template <class Wd, class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
+HALLUCINATE_INLINE void finish_block(simd::vec<T, Wd> (&acc)[TB][OB], int u0, int v0, T* y, const T* add) noexcept {
+  constexpr int W = simd::lanes<T, Wd>, Out = L::out_channels;
   constexpr Phase ph = L::phase(P);
   for (int j = 0; j < TB; ++j) {
     const int t = ph.first + L::out_step * (u0 + j);
     for (int v = 0; v < OB; ++v) {
-      simd::vec<T> r = acc[j][v];
+      simd::vec<T, Wd> r = acc[j][v];
       if constexpr (Relu) r = simd::relu<T>(r);
-      if constexpr (Skip) r += simd::load(add + t * Out + (v0 + v) * W);
+      if constexpr (Skip) r += simd::load<Wd>(add + t * Out + (v0 + v) * W);
       simd::store(y + t * Out + (v0 + v) * W, r);
     }
   }
 }
 
 // y (row stride Out) = [relu](bias + sum_taps x * w) [+ add], for positions u0 .. u0 + TB - 1 of phase P.
-template <class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
+template <class Wd, class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
 HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, const T* add) noexcept {
-  using V = simd::vec<T>;
-  constexpr int W = simd::lanes<T>, In = L::in_channels, Out = L::out_channels;
+  using V = simd::vec<T, Wd>;
+  constexpr int W = simd::lanes<T, Wd>, In = L::in_channels, Out = L::out_channels;
   constexpr Phase ph = L::phase(P);
   V acc[TB][OB];
-  start_with_bias<TB, OB, T>(layer, v0, acc);
+  start_with_bias<Wd, TB, OB, T>(layer, v0, acc);
   for (int q = 0; q < ph.taps; ++q) {
     const T* xr = x + (u0 * L::in_step + ph.offset[q]) * In;
     const T* w = layer.weight.data() + static_cast<long>(ph.tap[q]) * In * Out + v0 * W;
     for (int i = 0; i < In; ++i) {
       V wv[OB];
 #pragma GCC unroll 8
-      for (int v = 0; v < OB; ++v) wv[v] = simd::load(w + i * Out + v * W);
+      for (int v = 0; v < OB; ++v) wv[v] = simd::load<Wd>(w + i * Out + v * W);
 #pragma GCC unroll 16
       for (int j = 0; j < TB; ++j) {
-        const V xb = simd::broadcast(xr[j * L::in_step * In + i]);
+        const V xb = simd::broadcast<Wd>(xr[j * L::in_step * In + i]);
 #pragma GCC unroll 8
         for (int v = 0; v < OB; ++v) acc[j][v] += xb * wv[v];
       }
     }
   }
-  finish_block<L, P, TB, OB, Relu, Skip>(acc, u0, v0, y, add);
+  finish_block<Wd, L, P, TB, OB, Relu, Skip>(acc, u0, v0, y, add);
 }
 
 // Few output vectors (OB = 1 or 2, e.g. 16 or 32 channels in AVX-512): the block kernel would
 // broadcast each input once per tap and so be load-bound. Here every input row of the block is
 // broadcast once and feeds all the (position, tap) pairs that read it; the taps' weights stay in
 // registers.
-template <class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
+template <class Wd, class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
 HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, T* y, const T* add) noexcept {
-  using V = simd::vec<T>;
-  constexpr int W = simd::lanes<T>, In = L::in_channels, Out = L::out_channels, S = L::in_step;
+  using V = simd::vec<T, Wd>;
+  constexpr int W = simd::lanes<T, Wd>, In = L::in_channels, Out = L::out_channels, S = L::in_step;
   constexpr Phase ph = L::phase(P);
   constexpr int low = ph.offset[0] < ph.offset[ph.taps - 1] ? ph.offset[0] : ph.offset[ph.taps - 1];
   constexpr int high = ph.offset[0] > ph.offset[ph.taps - 1] ? ph.offset[0] : ph.offset[ph.taps - 1];
   V acc[TB][OB];
-  start_with_bias<TB, OB, T>(layer, v0, acc);
+  start_with_bias<Wd, TB, OB, T>(layer, v0, acc);
   const T* xr = x + u0 * S * In;
   for (int i = 0; i < In; ++i) {
     V w[Phase::max_taps][OB];
 #pragma GCC unroll 32
     for (int q = 0; q < ph.taps; ++q)
 #pragma GCC unroll 8
-      for (int v = 0; v < OB; ++v) w[q][v] = simd::load(layer.weight.data() + (ph.tap[q] * In + i) * Out + (v0 + v) * W);
+      for (int v = 0; v < OB; ++v) w[q][v] = simd::load<Wd>(layer.weight.data() + (ph.tap[q] * In + i) * Out + (v0 + v) * W);
 #pragma GCC unroll 64
     for (int r = low; r <= (TB - 1) * S + high; ++r) {
-      const V xb = simd::broadcast(xr[r * In + i]);
+      const V xb = simd::broadcast<Wd>(xr[r * In + i]);
 #pragma GCC unroll 32
       for (int q = 0; q < ph.taps; ++q) {
         const int d = r - ph.offset[q];  // a constant once unrolled: no branch survives
@@ -133,49 +133,49 @@ HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, 
       }
     }
   }
-  finish_block<L, P, TB, OB, Relu, Skip>(acc, u0, v0, y, add);
+  finish_block<Wd, L, P, TB, OB, Relu, Skip>(acc, u0, v0, y, add);
 }
 
 // Positions [U0, U1) of phase P.
-template <class L, int P, int U0, int U1, bool Relu, bool Skip, class T>
+template <class Wd, class L, int P, int U0, int U1, bool Relu, bool Skip, class T>
 HALLUCINATE_INLINE void run_phase(const L& layer, const T* x, T* y, const T* add) noexcept {
   constexpr Phase ph = L::phase(P);
   constexpr int count = U1 - U0;
-  constexpr int out_vectors = L::out_channels / simd::lanes<T>;
-  constexpr Blocking b = choose_blocking(count, out_vectors, simd::registers);
+  constexpr int out_vectors = L::out_channels / simd::lanes<T, Wd>;
+  constexpr Blocking b = choose_blocking(count, out_vectors, Wd::registers);
   constexpr int full = count > 0 ? count / b.positions : 0, tail = count > 0 ? count % b.positions : 0;
   constexpr int ob = out_vectors % 2 == 0 ? 2 : 1;  // reuse kernel: taps x OB weights live in registers
-  constexpr int reuse_tb_max = (simd::registers - 2 - ph.taps * ob) / ob;
+  constexpr int reuse_tb_max = (Wd::registers - 2 - ph.taps * ob) / ob;
   constexpr int reuse_tb = reuse_tb_max < 16 ? reuse_tb_max : 16;
   if constexpr (count <= 0) {
     return;
   } else if constexpr (out_vectors <= HALLUCINATE_REUSE_MAX_VECTORS && ph.taps > 1 && reuse_tb >= 4) {
     constexpr int n = count / reuse_tb, rest = count % reuse_tb;
     for (int v0 = 0; v0 < out_vectors; v0 += ob) {
-      for (int k = 0; k < n; ++k) block_reuse<L, P, reuse_tb, ob, Relu, Skip>(layer, U0 + k * reuse_tb, v0, x, y, add);
-      if constexpr (rest > 0) block_reuse<L, P, rest, ob, Relu, Skip>(layer, U0 + n * reuse_tb, v0, x, y, add);
+      for (int k = 0; k < n; ++k) block_reuse<Wd, L, P, reuse_tb, ob, Relu, Skip>(layer, U0 + k * reuse_tb, v0, x, y, add);
+      if constexpr (rest > 0) block_reuse<Wd, L, P, rest, ob, Relu, Skip>(layer, U0 + n * reuse_tb, v0, x, y, add);
     }
   } else {
     for (int v0 = 0; v0 < out_vectors; v0 += b.vectors) {
       for (int n = 0; n < full; ++n)
-        block<L, P, b.positions, b.vectors, Relu, Skip>(layer, U0 + n * b.positions, v0, x, y, add);
-      if constexpr (tail > 0) block<L, P, tail, b.vectors, Relu, Skip>(layer, U0 + full * b.positions, v0, x, y, add);
+        block<Wd, L, P, b.positions, b.vectors, Relu, Skip>(layer, U0 + n * b.positions, v0, x, y, add);
+      if constexpr (tail > 0) block<Wd, L, P, tail, b.vectors, Relu, Skip>(layer, U0 + full * b.positions, v0, x, y, add);
     }
   }
 }
 
 // One output channel (the decoder's last layer): the input channels are the vector dimension.
-template <class L, int P, int U0, int U1, class T>
+template <class Wd, class L, int P, int U0, int U1, class T>
 HALLUCINATE_INLINE void run_phase_single_output(const L& layer, const T* x, T* y) noexcept {
-  using V = simd::vec<T>;
-  constexpr int W = simd::lanes<T>, In = L::in_channels;
+  using V = simd::vec<T, Wd>;
+  constexpr int W = simd::lanes<T, Wd>, In = L::in_channels;
   constexpr Phase ph = L::phase(P);
   for (int u = U0; u < U1; ++u) {
     V acc = V{};
     for (int q = 0; q < ph.taps; ++q) {
       const T* xr = x + (u * L::in_step + ph.offset[q]) * In;
       const T* w = layer.weight.data() + ph.tap[q] * In;
-      for (int i = 0; i < In; i += W) acc += simd::load(xr + i) * simd::load(w + i);
+      for (int i = 0; i < In; i += W) acc += simd::load<Wd>(xr + i) * simd::load<Wd>(w + i);
     }
     y[ph.first + L::out_step * u] = layer.bias[0] + simd::sum<T>(acc);
   }
@@ -206,15 +206,15 @@ inline void run_phase_plain(const L& layer, const T* x, T* y, const T* add) noex
   }
 }
 
-template <class L, bool Relu, bool Skip, class T, int... P>
+template <class Wd, class L, bool Relu, bool Skip, class T, int... P>
 inline void run_phases(const L& layer, const T* x, T* y, const T* add, std::integer_sequence<int, P...>) noexcept {
 #if HALLUCINATE_SIMD
-  constexpr int W = simd::lanes<T>;
+  constexpr int W = simd::lanes<T, Wd>;
   if constexpr (L::out_channels % W == 0) {
-    (run_phase<L, P, 0, L::phase(P).count, Relu, Skip>(layer, x, y, add), ...);
+    (run_phase<Wd, L, P, 0, L::phase(P).count, Relu, Skip>(layer, x, y, add), ...);
     return;
   } else if constexpr (L::out_channels == 1 && L::in_channels % W == 0 && !Relu && !Skip) {
-    (run_phase_single_output<L, P, 0, L::phase(P).count>(layer, x, y), ...);
+    (run_phase_single_output<Wd, L, P, 0, L::phase(P).count>(layer, x, y), ...);
     return;
   }
 #endif
@@ -224,9 +224,9 @@ inline void run_phases(const L& layer, const T* x, T* y, const T* add, std::inte
 }  // namespace kernel
 
 // y = [relu](layer(x)) [+ add]; x, y, add point at row 0 of position-major buffers.
-template <bool Relu, bool Skip, class L, class T>
+template <bool Relu, bool Skip, class Wd = simd::native_width, class L, class T>
 inline void convolve(const L& layer, const T* x, T* y, const T* add) noexcept {
-  kernel::run_phases<L, Relu, Skip>(layer, x, y, add, std::make_integer_sequence<int, L::phase_count>{});
+  kernel::run_phases<Wd, L, Relu, Skip>(layer, x, y, add, std::make_integer_sequence<int, L::phase_count>{});
 }
 
 }  // namespace hallucinate
