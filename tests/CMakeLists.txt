@@ -10,8 +10,11 @@ add_custom_command(
   OUTPUT ${HALLUCINATE_GOLDEN_DIR}/stamp
   COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/make_goldens.py --out ${HALLUCINATE_GOLDEN_DIR}
   COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/make_head_goldens.py --out ${HALLUCINATE_GOLDEN_DIR}
+  COMMAND ${HALLUCINATE_PYTHON} ${PROJECT_SOURCE_DIR}/python/make_quant_goldens.py --out ${HALLUCINATE_GOLDEN_DIR}
   COMMAND ${CMAKE_COMMAND} -E touch ${HALLUCINATE_GOLDEN_DIR}/stamp
   DEPENDS ${PROJECT_SOURCE_DIR}/python/make_goldens.py ${PROJECT_SOURCE_DIR}/python/make_head_goldens.py
+          ${PROJECT_SOURCE_DIR}/python/make_quant_goldens.py ${PROJECT_SOURCE_DIR}/python/quantise_weights.py
+          ${PROJECT_SOURCE_DIR}/weights/default.safetensors ${PROJECT_SOURCE_DIR}/weights/paper_config0.safetensors
           ${_hl_ref_sources}
   COMMENT "PyTorch: writing parity goldens")
 add_custom_target(hallucinate_goldens ALL DEPENDS ${HALLUCINATE_GOLDEN_DIR}/stamp)
@@ -64,6 +67,15 @@ endif()
 # Their outputs in range for any last-layer values, risk levels and input bits.
 hallucinate_test(head_range_test core/head_range_test.cpp)
 hallucinate_test(loader_test core/loader_test.cpp)
+# fp16 and int8 weights against PyTorch's dequantised model (python/make_quant_goldens.py), on the
+# vector kernels, the widest this machine has, and the plain reference kernel alone.
+hallucinate_test(quant_parity_test core/quant_parity_test.cpp)
+if(HALLUCINATE_HAS_MARCH_NATIVE)
+  hallucinate_test(quant_parity_test_native core/quant_parity_test.cpp)
+  target_compile_options(quant_parity_test_native PRIVATE -march=native)
+endif()
+hallucinate_test(quant_parity_test_plain core/quant_parity_test.cpp)
+target_compile_definitions(quant_parity_test_plain PRIVATE HALLUCINATE_NO_SIMD)
 # The crc32 integrity checksum: zlib's CRC, the writers' files verify, flips are caught.
 hallucinate_test(checksum_test core/checksum_test.cpp)
 target_compile_definitions(checksum_test PRIVATE HALLUCINATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -26,7 +26,7 @@ template <class S, int l>
 struct layer_of {
   static constexpr LayerDescription d = S::layer(l);
   using type = ConvLayer<d.kind, typename S::scalar, d.in_channels, d.out_channels, d.kernel, d.stride, d.padding,
-                         d.length_in, d.length_out>;
+                         d.length_in, d.length_out, typename S::weight_storage>;
 };
 // Activation l is the input of layer l (activation 0 is the scan itself), with the margin rows its
 // reader reads outside the beams.
@@ -61,6 +61,8 @@ class Network {
   using Belief = hallucinate::Belief<scalar, head::components, beams>;
   template <int l>
   using layer_type = typename detail::layer_of<S, l>::type;
+
+  Network() = default;
 
   // One per thread (or per concurrent caller); holds every intermediate activation.
   class Workspace {
@@ -199,6 +201,13 @@ class Network {
     }
   }
 
+  // A loaded network as a constant (NetworkWriter::constant, hallucinate-embed --network): where the
+  // instruction set is the flags' own the whole object is a constant expression, so a const one lives
+  // in read-only memory (a microcontroller's flash) and loading costs no RAM.
+  constexpr Network(const typename tuples::layers& layers, scalar max_range) noexcept
+      : layers_(layers), max_range_(max_range), loaded_(true),
+        isa_(HALLUCINATE_DISPATCH ? simd::chosen_isa() : simd::all_isas[0]) {}
+
   friend struct NetworkWriter;
   typename tuples::layers layers_{};
   scalar max_range_ = scalar(30);
@@ -217,6 +226,14 @@ struct NetworkWriter {
   static void set_max_range(Network<S>& net, typename S::scalar s) noexcept { net.max_range_ = s; }
   template <class S>
   static void set_loaded(Network<S>& net, bool loaded) noexcept { net.loaded_ = loaded; }
+  // A loaded network from its folded layers (layer_type<0>, layer_type<1>, ...), as a constant
+  // expression: `inline const Network<S> net = NetworkWriter::constant<S>(30.0f, layers...);` is
+  // initialised at compile time, no loader runs (the layers were checked when they were written).
+  template <class S, class... L>
+  static constexpr Network<S> constant(typename S::scalar max_range, const L&... layers) noexcept {
+    static_assert(sizeof...(L) == S::layers, "hallucinate: NetworkWriter::constant takes every layer");
+    return Network<S>(typename Network<S>::tuples::layers(layers...), max_range);
+  }
 };
 
 namespace detail {

@@ -9,6 +9,7 @@
 
 #include "head.hpp"
 #include "layers/geometry.hpp"
+#include "layers/weight_storage.hpp"
 
 namespace hallucinate {
 
@@ -132,11 +133,14 @@ struct LayerDescription {
 //             or LaplaceHead<gamma> / LaplaceMixtureHead<K, gamma> for a per-beam belief
 //   Boundary_ zero padding (a window), or circular (a ring of Beams beams, ring.hpp)
 //   TrainedBeams  the N a weights file's metadata must state: the window N a ring's weights come from
+//   WeightStorage_  how the folded weights are kept (layers/weight_storage.hpp): Scalar (the default),
+//             Fp16 or Int8 (per output channel); S::with_weight_storage<Int8> is S with int8 weights
 template <int Beams, class Ch, class EncPad, class DecPad, class OutPad, int Kernel, int Stride,
           Skip SkipMode, class Gamma, class Scalar_, Boundary Boundary_ = Boundary::zero_padding,
-          int TrainedBeams = Beams>
+          int TrainedBeams = Beams, class WeightStorage_ = Scalar_>
 struct Spec {
   using scalar = Scalar_;
+  using weight_storage = WeightStorage_;
   using head = head_of_t<Gamma>;
   using gamma = typename head::gamma;
   static constexpr int head_channels = head::channels;
@@ -153,7 +157,11 @@ struct Spec {
   // The same layers and weights over another beam count and boundary (ring.hpp).
   template <int OtherBeams, Boundary OtherBoundary>
   using with_boundary = Spec<OtherBeams, Ch, EncPad, DecPad, OutPad, Kernel, Stride, SkipMode, Gamma, Scalar_,
-                             OtherBoundary, TrainedBeams>;
+                             OtherBoundary, TrainedBeams, WeightStorage_>;
+  // The same network with its weights kept otherwise (Fp16, Int8, or back to Scalar).
+  template <class OtherStorage>
+  using with_weight_storage = Spec<Beams, Ch, EncPad, DecPad, OutPad, Kernel, Stride, SkipMode, Gamma, Scalar_,
+                                   Boundary_, TrainedBeams, OtherStorage>;
 
   static_assert(std::is_same<typename Ch::kind, list_kind::channels>::value,
                 "hallucinate spec: the second argument must be Channels<...>");
@@ -163,6 +171,8 @@ struct Spec {
                 "hallucinate spec: the padding lists must be EncoderPaddings<...>, DecoderPaddings<...>, "
                 "OutputPaddings<...>, in that order");
   static_assert(std::is_floating_point<Scalar_>::value, "hallucinate spec: Scalar must be float or double");
+  static_assert(is_weight_storage<WeightStorage_, Scalar_>,
+                "hallucinate spec: WeightStorage must be the Scalar, hallucinate::Fp16 or hallucinate::Int8");
   static_assert(depth >= 1, "hallucinate spec: the channel list is empty");
   static_assert(EncPad::size == depth, "hallucinate spec: EncPad needs one padding per encoder layer");
   static_assert(DecPad::size == depth, "hallucinate spec: DecPad needs one padding per decoder layer");

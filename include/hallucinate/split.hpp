@@ -93,6 +93,7 @@ struct part_layer {
   static constexpr int phase_count = frame::phase_count, in_step = frame::in_step, out_step = frame::out_step;
   static constexpr int margin_left = frame::margin_left, margin_right = frame::margin_right;
   static constexpr Phase phase(int p) { return frame::phase(p); }
+  using storage = typename whole::storage;
   const decltype(whole::weight)& weight;
   const decltype(whole::bias)& bias;
 };

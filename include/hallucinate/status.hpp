@@ -31,6 +31,7 @@ enum class StatusCode {
   bad_camera_pose,   // non-finite mount values, or NaN depth limits
   bad_scan_geometry, // no beams, non-positive increment, more than 360 degrees, or count mismatch
   bad_height_band,   // eps > robot_height, or NaN
+  storage_mismatch,  // the file's weight storage (float, fp16, int8: metadata weight_storage) is not the spec's
 };
 
 // A status with a one-line message a user can act on. Fixed size: no allocation.

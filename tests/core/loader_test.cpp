@@ -361,3 +361,73 @@ TEST_CASE("the C++ trainer's writer states the head, and the loader reads it bac
   expect(load<Mixture3Spec>(mixture), StatusCode::head_mismatch, {"2 components"});
   expect(load<MixtureSpec>(point), StatusCode::head_mismatch, {"point head"});
 }
+
+// Smaller weights (layers/weight_storage.hpp): files from python/make_quant_goldens.py.
+namespace {
+using Int8Spec = DefaultSpec::with_weight_storage<Int8>;
+using Fp16Spec = DefaultSpec::with_weight_storage<Fp16>;
+Bytes quant_file(const char* storage) {
+  return test::read_file(test::golden(std::string("quant_paper_config0_") + storage + ".safetensors"));
+}
+}  // namespace
+
+TEST_CASE("fp16 and int8 files load into their storage, and a storage mismatch is one clear line") {
+  CHECK_MESSAGE(load<Int8Spec>(quant_file("int8")).ok(), load<Int8Spec>(quant_file("int8")).message());
+  CHECK_MESSAGE(load<Fp16Spec>(quant_file("fp16")).ok(), load<Fp16Spec>(quant_file("fp16")).message());
+  expect(load<DefaultSpec>(quant_file("int8")), StatusCode::storage_mismatch, {"int8", "float", "quantise_weights.py"});
+  expect(load<Fp16Spec>(quant_file("int8")), StatusCode::storage_mismatch, {"stores int8", "spec fp16"});
+  expect(load<Int8Spec>(quant_file("fp16")), StatusCode::storage_mismatch, {"stores fp16", "spec int8"});
+  expect(load<Int8Spec>(good_file()), StatusCode::storage_mismatch, {"stores float", "no 'weight_storage'"});
+  // The storage must be named, not guessed from the dtypes.
+  const Bytes b = quant_file("int8");
+  const std::string h = header_of(b);
+  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"weight_storage\":\"int8\"", "\"weight_storage\":\"int4\""))),
+         StatusCode::bad_metadata, {"weight_storage", "int4"});
+  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"weight_storage\":\"int8\"", "\"note\":\"int8\""))),
+         StatusCode::storage_mismatch, {"no 'weight_storage'"});
+}
+
+TEST_CASE("a quantised file's every bad tensor is one clear line, and the network stays as it was") {
+  const Bytes b = quant_file("int8");
+  const std::string h = header_of(b);
+  // No scale for a layer.
+  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"convs.3.weight_scale\"", "\"convs.3.weight_scalf\""))),
+         StatusCode::unexpected_tensor, {"convs.3.weight_scalf"});
+  const std::string scale = entry(h, "convs.3.weight_scale");
+  std::string dropped = h;
+  dropped.erase(dropped.find(scale), scale.size() + 1);  // and its comma
+  expect(load<Int8Spec>(with_header(b, dropped)), StatusCode::missing_tensor, {"convs.3.weight_scale"});
+  // Weights of another dtype than the storage's.
+  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"convs.0.weight\":{\"dtype\":\"I8\"",
+                                                     "\"convs.0.weight\":{\"dtype\":\"U8\""))),
+         StatusCode::unsupported_dtype, {"convs.0.weight", "U8", "I8"});
+  // A BatchNorm tensor: a quantised file holds folded layers only.
+  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"convs.5.bias\"", "\"bns.5.bias\""))),
+         StatusCode::unexpected_tensor, {"bns.5.bias", "folded"});
+  // A scale in a float network's file.
+  const Bytes f = good_file();
+  expect(load<DefaultSpec>(with_header(f, replace_once(header_of(f), "\"convs.2.bias\"", "\"convs.2.weight_scale\""))),
+         StatusCode::unexpected_tensor, {"weight_scale", "int8"});
+  // Values: a negative or non-finite scale, a non-finite fp16 weight.
+  expect(load<Int8Spec>(with_value(b, "convs.4.weight_scale", 3, -0.5f)), StatusCode::bad_value, {"convs.4.weight_scale", "negative"});
+  expect(load<Int8Spec>(with_value(b, "convs.4.weight_scale", 3, std::numeric_limits<float>::infinity())),
+         StatusCode::bad_value, {"convs.4.weight_scale", "infinite"});
+  Bytes half = quant_file("fp16");
+  {
+    io::SafetensorsView file;
+    REQUIRE(file.open(half.data(), half.size()).ok());
+    io::TensorInfo t;
+    REQUIRE(file.find("convs.6.weight", t));
+    const std::size_t at = static_cast<std::size_t>(t.data - half.data()) + 2 * 7;
+    half[at] = 0x00;
+    half[at + 1] = 0x7e;  // a NaN half
+    half = test::resealed(half);
+  }
+  expect(load<Fp16Spec>(half), StatusCode::bad_value, {"convs.6.weight", "element 7", "NaN"});
+  // A refused file leaves the network as it was: loaded from the good file, still giving its outputs.
+  auto net = std::make_unique<Network<Int8Spec>>();
+  REQUIRE(io::load_safetensors(b.data(), b.size(), *net).ok());
+  const auto before = net->layer<4>().weight.scale;
+  CHECK_FALSE(io::load_safetensors(with_value(b, "convs.4.weight_scale", 3, -0.5f).data(), b.size(), *net).ok());
+  CHECK(net->layer<4>().weight.scale == before);
+}

@@ -16,6 +16,18 @@ if(TARGET hallucinate-embed)
   hallucinate_test(embedded_weights_test embed/embedded_weights_test.cpp ${_hl_embedded} ${_hl_embedded_mixture})
   target_include_directories(embedded_weights_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
+  # --network: the paper's configuration with int8 and fp16 weights as compile-time networks.
+  foreach(_storage int8 fp16)
+    set(_hl_net_${_storage} ${CMAKE_CURRENT_BINARY_DIR}/embedded_${_storage}_network.hpp)
+    add_custom_command(OUTPUT ${_hl_net_${_storage}}
+      COMMAND hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/quant_paper_config0_${_storage}.safetensors
+              ${_hl_net_${_storage}} --name embedded_${_storage}_network --network
+      DEPENDS hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/stamp
+      COMMENT "hallucinate-embed --network: ${_storage} golden weights -> header")
+  endforeach()
+  hallucinate_test(embedded_network_test embed/embedded_network_test.cpp ${_hl_net_int8} ${_hl_net_fp16})
+  target_include_directories(embedded_network_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+
   # The tool refuses what is not a weights file, and leaves no header behind.
   add_test(NAME embed_refuses_bad_file
     COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hallucinate-embed> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/embed-bad

@@ -1,6 +1,7 @@
 // The plain reference implementation, kept as the test oracle: PyTorch's semantics written out in
 // double precision, channel-major, BatchNorm applied separately (not folded), straight from the
-// state_dict tensors. Slow and obvious on purpose.
+// state_dict tensors. Slow and obvious on purpose. An fp16 or int8 file (io/load.hpp) has folded
+// layers and no BatchNorm: its weights are the stored numbers (times the channel's scale).
 #pragma once
 
 #include <cmath>
@@ -19,6 +20,7 @@ class ReferenceNetwork {
     bool transposed = false;
     int in = 0, out = 0, kernel = 0, stride = 0, padding = 0, output_padding = 0;
     std::vector<double> weight, bias, bn_weight, bn_bias, mean, var;
+    bool folded = false;  // no BatchNorm: a quantised file's layer
   };
 
   template <class S>
@@ -40,6 +42,21 @@ class ReferenceNetwork {
       const std::string c = "convs." + std::to_string(l) + ".", b = "bns." + std::to_string(l) + ".";
       L.weight = values(file, c + "weight");
       L.bias = values(file, c + "bias");
+      io::TensorInfo t;
+      L.folded = !file.find((b + "weight").c_str(), t);
+      if (L.folded) {
+        if (file.find((c + "weight_scale").c_str(), t)) {
+          const std::vector<double> scale = values(file, c + "weight_scale");
+          // PyTorch's layout: Conv1d [out, in, k], ConvTranspose1d [in, out, k].
+          for (std::size_t e = 0; e < L.weight.size(); ++e) {
+            const std::size_t o = L.transposed ? e / std::size_t(L.kernel) % std::size_t(L.out)
+                                               : e / std::size_t(L.kernel * L.in);
+            L.weight[e] *= scale[o];
+          }
+        }
+        net.layers_.push_back(L);
+        continue;
+      }
       L.bn_weight = values(file, b + "weight");
       L.bn_bias = values(file, b + "bias");
       L.mean = values(file, b + "running_mean");
@@ -64,7 +81,7 @@ class ReferenceNetwork {
         for (int t = 0; t < out_length; ++t) {
           double& v = y[static_cast<std::size_t>(o * out_length + t)];
           const std::size_t oi = static_cast<std::size_t>(o);
-          v = (v - L.mean[oi]) / std::sqrt(L.var[oi] + eps_) * L.bn_weight[oi] + L.bn_bias[oi];
+          if (!L.folded) v = (v - L.mean[oi]) / std::sqrt(L.var[oi] + eps_) * L.bn_weight[oi] + L.bn_bias[oi];
           v = v > 0 ? v : 0;
         }
       if (l < depth) {

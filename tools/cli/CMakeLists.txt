@@ -3,7 +3,8 @@
 
 add_library(hallucinate_runtime STATIC
   models_authors_add.cpp models_authors_none.cpp models_paper_add.cpp models_paper_none.cpp models_heads.cpp
-  weights.cpp scans.cpp npy.cpp svg.cpp files.cpp)
+  models_smaller_weights.cpp
+  shape.cpp weights.cpp scans.cpp npy.cpp svg.cpp files.cpp)
 target_include_directories(hallucinate_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hallucinate_runtime PUBLIC hallucinate::hallucinate PRIVATE hallucinate_warnings)
 set_target_properties(hallucinate_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)

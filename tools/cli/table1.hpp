@@ -38,7 +38,17 @@ inline bool table1_gamma_of(double g, int& num, int& den) {
 template <int Beams, Skip SkipMode, class Gamma>
 using Table1Spec = std::conditional_t<Beams == 126, AuthorsSpec<SkipMode, Gamma, float>, PaperSpec<SkipMode, Gamma, float>>;
 
-// What selects a compiled spec: N, skip mode, gamma = gamma_num / gamma_den, and the head (head.hpp).
+// How a compiled spec keeps its weights (layers/weight_storage.hpp); a file's metadata weight_storage.
+enum class StorageKind { scalar, fp16, int8 };
+template <class S>
+constexpr StorageKind storage_of() {
+  return std::is_same<typename S::weight_storage, Fp16>::value   ? StorageKind::fp16
+         : std::is_same<typename S::weight_storage, Int8>::value ? StorageKind::int8
+                                                                  : StorageKind::scalar;
+}
+
+// What selects a compiled spec: N, skip mode, gamma = gamma_num / gamma_den, the head (head.hpp) and
+// the weight storage.
 struct ModelShape {
   int beams = 126;
   Skip skip = Skip::add;
@@ -46,24 +56,26 @@ struct ModelShape {
   HeadKind head = HeadKind::point;
   int components = 1;  // a mixture's K
   int depth = 4;       // encoder levels: 4 (16-32-64-128, the authors'), 5 (DeepMixtureSpec)
+  StorageKind storage = StorageKind::scalar;
 };
 
 inline bool operator==(const ModelShape& a, const ModelShape& b) {
   return a.beams == b.beams && a.skip == b.skip && a.gamma_num == b.gamma_num && a.gamma_den == b.gamma_den &&
-         a.head == b.head && a.components == b.components && a.depth == b.depth;
+         a.head == b.head && a.components == b.components && a.depth == b.depth && a.storage == b.storage;
 }
 
 // The shape of a compiled spec.
 template <class S>
 constexpr ModelShape shape_of() {
   return ModelShape{S::beams, S::skip, int(S::gamma::num), int(S::gamma::den), S::head::kind, S::head::components,
-                    S::depth};
+                    S::depth, storage_of<S>()};
 }
 
 // The compiled specs in families, one translation unit each in the CLI (compile time and memory
-// stay per file): the four Table I (N, skip) families with their four gammas, and the distributional
-// heads on the authors' shape, skip add, gamma 2.
-enum class SpecFamily { authors_add, authors_none, paper_add, paper_none, heads };
+// stay per file): the four Table I (N, skip) families with their four gammas, the distributional
+// heads on the authors' shape, skip add, gamma 2, and the two shipped models' shapes (DefaultSpec, the
+// paper's configuration; DeepMixtureSpec, the shipped model) with fp16 and int8 weights.
+enum class SpecFamily { authors_add, authors_none, paper_add, paper_none, heads, smaller_weights };
 
 namespace detail {
 template <int Beams, Skip SkipMode, class Gammas>
@@ -83,7 +95,12 @@ using FamilySpecs = std::conditional_t<
         Family == SpecFamily::authors_none, detail::table1_family_t<126, Skip::none>,
         std::conditional_t<Family == SpecFamily::paper_add, detail::table1_family_t<128, Skip::add>,
                            std::conditional_t<Family == SpecFamily::paper_none, detail::table1_family_t<128, Skip::none>,
-                                              std::tuple<LaplaceSpec, MixtureSpec, DeepMixtureSpec>>>>>;
+                                              std::conditional_t<Family == SpecFamily::heads,
+                                                                 std::tuple<LaplaceSpec, MixtureSpec, DeepMixtureSpec>,
+                                                                 std::tuple<DefaultSpec::with_weight_storage<Fp16>,
+                                                                            DefaultSpec::with_weight_storage<Int8>,
+                                                                            DeepMixtureSpec::with_weight_storage<Fp16>,
+                                                                            DeepMixtureSpec::with_weight_storage<Int8>>>>>>>;
 
 // The one dispatcher from run-time settings to a compiled spec: calls f(Spec{}) for the spec of
 // family Family whose shape_of is `shape`; false, f not called, if it has none.

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include <hallucinate/io/safetensors.hpp>
+
 #include "model.hpp"
 
 namespace hallucinate::cli {
@@ -23,6 +25,11 @@ bool parse_gamma(const std::string& text, int& num, int& den);
 // The default weights: $HALLUCINATE_WEIGHTS, else the installed share/hallucinate/default.safetensors
 // next to the program, else the source tree's weights/default.safetensors.
 std::string default_weights_path(const char* argv0);
+
+// The compiled spec's shape a weights file asks for (its metadata, or the flags), and its default risk;
+// on failure false and a one-line message naming the file.
+bool read_model_shape(const io::SafetensorsView& file, const std::string& path, const ShapeFlags& flags,
+                      ModelShape& shape, float& default_risk, std::string& error);
 
 // Reads, selects and loads; on failure nullptr and a one-line message naming the file.
 std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& flags, std::string& error);

@@ -1,7 +1,11 @@
-// hallucinate-embed WEIGHTS.safetensors OUT.hpp [--name IDENTIFIER]
+// hallucinate-embed WEIGHTS.safetensors OUT.hpp [--name IDENTIFIER] [--network]
 // Writes a header defining `IDENTIFIER` (an aligned constexpr byte array) and `IDENTIFIER_size`, to be
 // loaded with hallucinate::io::load_safetensors(IDENTIFIER, IDENTIFIER_size, net). The file is checked
 // first so that a broken file never becomes a header.
+// --network: the file is loaded into the compiled spec its metadata names (float, fp16 or int8 weights,
+// layers/weight_storage.hpp) and the header defines `IDENTIFIER`, a const hallucinate::Network of
+// type IDENTIFIER_spec built at compile time from the folded layers' arrays: it lives in read-only
+// memory (flash) and needs no loader and no RAM copy of the weights.
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -9,7 +13,11 @@
 #include <string>
 #include <vector>
 
+#include <hallucinate/io/load.hpp>
 #include <hallucinate/io/safetensors.hpp>
+
+#include "table1.hpp"
+#include "weights.hpp"
 
 namespace {
 
@@ -36,17 +44,150 @@ bool read_all(const char* path, std::vector<unsigned char>& bytes) {
   return ok;
 }
 
+using namespace hallucinate;
+
+template <class List>
+std::string int_list(const char* name) {
+  std::string s = std::string("hallucinate::") + name + "<";
+  for (std::size_t i = 0; i < List::values.size(); ++i) s += (i ? ", " : "") + std::to_string(List::values[i]);
+  return s + ">";
+}
+
+template <class G>
+std::string ratio_text() {
+  return "std::ratio<" + std::to_string(G::num) + ", " + std::to_string(G::den) + ">";
+}
+
+// S spelt out, so the header needs no alias of ours: the spec's own lists, head, scalar and storage.
+template <class S>
+std::string spec_text() {
+  using H = typename S::head;
+  std::string channels = "hallucinate::Channels<", enc = "hallucinate::EncoderPaddings<",
+              dec = "hallucinate::DecoderPaddings<", out = "hallucinate::OutputPaddings<";
+  for (int l = 0; l < S::depth; ++l) {
+    const std::string sep = l ? ", " : "";
+    channels += sep + std::to_string(S::out_channels(l));
+    enc += sep + std::to_string(S::padding(l));
+    dec += sep + std::to_string(S::padding(S::depth + l));
+    out += sep + std::to_string(S::output_padding(S::depth + l));
+  }
+  std::string head = ratio_text<typename S::gamma>();  // a point head is given by its gamma alone
+  if (H::kind == HeadKind::laplace) head = "hallucinate::LaplaceHead<" + head + ">";
+  if (H::kind == HeadKind::laplace_mixture)
+    head = "hallucinate::LaplaceMixtureHead<" + std::to_string(H::components) + ", " + head + ">";
+  const std::string scalar = std::is_same<typename S::scalar, float>::value ? "float" : "double";
+  const std::string storage = std::is_same<typename S::weight_storage, Fp16>::value   ? "hallucinate::Fp16"
+                              : std::is_same<typename S::weight_storage, Int8>::value ? "hallucinate::Int8"
+                                                                                       : scalar;
+  return "hallucinate::Spec<" + std::to_string(S::beams) + ", " + channels + ">, " + enc + ">, " + dec + ">, " + out +
+         ">, " + std::to_string(S::kernel) + ", " + std::to_string(S::stride) + ", hallucinate::Skip::" +
+         (S::skip == Skip::add ? "add" : "none") + ", " + head + ", " + scalar + ", hallucinate::Boundary::" +
+         (S::ring ? "circular" : "zero_padding") + ", " + std::to_string(S::trained_beams) + ", " + storage + ">";
+}
+
+// Exact in C++ source: hex floats.
+void put_scalar(std::FILE* f, double v, bool is_float) { std::fprintf(f, is_float ? "%af," : "%a,", v); }
+
+template <class T, std::size_t N>
+void put_array(std::FILE* f, const std::array<T, N>& a) {
+  std::fprintf(f, "{{");
+  for (std::size_t i = 0; i < N; ++i) {
+    if (i % 8 == 0) std::fprintf(f, "\n    ");
+    if constexpr (std::is_floating_point<T>::value) put_scalar(f, static_cast<double>(a[i]), sizeof(T) == 4);
+    else std::fprintf(f, "%d,", static_cast<int>(a[i]));
+  }
+  std::fprintf(f, "}}");
+}
+template <class T, std::size_t N>
+void put_weights(std::FILE* f, const std::array<T, N>& w) { put_array(f, w); }
+template <class T, std::size_t N>
+void put_weights(std::FILE* f, const Fp16Weights<T, N>& w) {
+  std::fprintf(f, "{");
+  put_array(f, w.bits);
+  std::fprintf(f, "}");
+}
+template <class T, std::size_t N, int Out>
+void put_weights(std::FILE* f, const Int8Weights<T, N, Out>& w) {
+  std::fprintf(f, "{");
+  put_array(f, w.values);
+  std::fprintf(f, ", ");
+  put_array(f, w.scale);
+  std::fprintf(f, "}");
+}
+
+template <class S>
+bool write_network(std::FILE* f, const std::string& source, const std::string& name,
+                   const unsigned char* bytes, std::size_t size, std::string& error) {
+  auto net = std::make_unique<Network<S>>();
+  const Status s = io::load_safetensors(bytes, size, *net);
+  if (!s) {
+    error = source + ": " + s.message();
+    return false;
+  }
+  std::fprintf(f,
+               "// Generated by hallucinate-embed --network from %s (%s weights). Do not edit.\n"
+               "#pragma once\n#include <ratio>\n\n#include <hallucinate/network.hpp>\n\n"
+               "using %s_spec = %s;\n"
+               "inline const hallucinate::Network<%s_spec> %s = hallucinate::NetworkWriter::constant<%s_spec>(\n  ",
+               source.c_str(), weight_storage_name<typename S::weight_storage>(), name.c_str(), spec_text<S>().c_str(),
+               name.c_str(), name.c_str(), name.c_str());
+  put_scalar(f, static_cast<double>(net->max_range()), std::is_same<typename S::scalar, float>::value);
+  for_each_layer<S>([&](auto index) {
+    constexpr int l = decltype(index)::value;
+    const auto& layer = net->template layer<l>();
+    std::fprintf(f, "\n  hallucinate::Network<%s_spec>::layer_type<%d>{", name.c_str(), l);
+    put_weights(f, layer.weight);
+    std::fprintf(f, ", ");
+    put_array(f, layer.bias);
+    std::fprintf(f, "}%s", l + 1 < S::layers ? "," : "");
+  });
+  std::fprintf(f, ");\n");
+  return true;
+}
+
+// The spec the file's metadata names, among every spec the tools compile.
+bool write_network_for(std::FILE* f, const std::string& source, const std::string& name,
+                       const std::vector<unsigned char>& bytes, std::string& error) {
+  io::SafetensorsView view;
+  if (const Status s = view.open(bytes.data(), bytes.size()); !s) {
+    error = source + ": " + s.message();
+    return false;
+  }
+  cli::ModelShape shape;
+  float risk = 0.5f;
+  if (!cli::read_model_shape(view, source, {}, shape, risk, error)) return false;
+  bool ok = false, found = false;
+  auto write = [&](auto spec) {
+    found = true;
+    ok = write_network<decltype(spec)>(f, source, name, bytes.data(), bytes.size(), error);
+  };
+  using cli::SpecFamily;
+  if (!(cli::with_family_spec<SpecFamily::smaller_weights>(shape, write) ||
+        cli::with_family_spec<SpecFamily::heads>(shape, write) ||
+        cli::with_family_spec<SpecFamily::authors_add>(shape, write) ||
+        cli::with_family_spec<SpecFamily::authors_none>(shape, write) ||
+        cli::with_family_spec<SpecFamily::paper_add>(shape, write) ||
+        cli::with_family_spec<SpecFamily::paper_none>(shape, write)))
+    error = source + ": no compiled network for " + cli::describe(shape);
+  return found && ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> positional;
   std::string name = "hallucinate_weights";
+  bool network = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--name" && i + 1 < argc) {
       name = argv[++i];
+    } else if (a == "--network") {
+      network = true;
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: hallucinate-embed WEIGHTS.safetensors OUT.hpp [--name IDENTIFIER]\n");
+      std::printf("usage: hallucinate-embed WEIGHTS.safetensors OUT.hpp [--name IDENTIFIER] [--network]\n"
+                  "  default: the file's bytes, for io::load_safetensors(IDENTIFIER, IDENTIFIER_size, net)\n"
+                  "  --network: a const Network<IDENTIFIER_spec> IDENTIFIER made at compile time (weights in flash)\n");
       return 0;
     } else if (!a.empty() && a[0] == '-') {
       return fail("unknown option '" + a + "' (usage: hallucinate-embed WEIGHTS.safetensors OUT.hpp [--name ID])");
@@ -67,6 +208,14 @@ int main(int argc, char** argv) {
   const std::string out = positional[1], temp = out + ".tmp";
   std::FILE* f = std::fopen(temp.c_str(), "wb");
   if (!f) return fail("cannot write '" + temp + "': " + std::strerror(errno));
+  if (network) {
+    std::string error;
+    if (!write_network_for(f, positional[0], name, bytes, error)) {
+      std::fclose(f);
+      std::remove(temp.c_str());
+      return fail(error);
+    }
+  } else {
   std::fprintf(f,
                "// Generated by hallucinate-embed from %s (%zu bytes, %zu tensors). Do not edit.\n"
                "#pragma once\n#include <cstddef>\n\n"
@@ -75,6 +224,7 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < bytes.size(); ++i)
     std::fprintf(f, "%s0x%02x,%s", i % 16 == 0 ? "  " : "", bytes[i], i % 16 == 15 ? "\n" : "");
   std::fprintf(f, "\n};\ninline constexpr std::size_t %s_size = sizeof(%s);\n", name.c_str(), name.c_str());
+  }
   const bool written = !std::ferror(f);
   if (std::fclose(f) != 0 || !written) {
     std::remove(temp.c_str());

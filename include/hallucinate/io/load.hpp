@@ -1,6 +1,12 @@
 // Loads a PyTorch state_dict (the authors' key names) from safetensors bytes or a file into a
 // Network<Spec>, folding each BatchNorm into its convolution. The network is written only after the
 // whole file has been validated, so a failed load leaves it exactly as it was.
+// A spec with fp16 or int8 weights (layers/weight_storage.hpp) reads a file of folded layers instead
+// (python/quantise_weights.py writes one), with metadata weight_storage "fp16" or "int8":
+//   convs.<l>.weight        F16 or I8, PyTorch's shape: the folded weight (int8: q, weight = q * scale)
+//   convs.<l>.weight_scale  F32 [out], int8 only: each output channel's scale
+//   convs.<l>.bias          F32 [out]: the folded bias
+// and no BatchNorm tensors: quantising the folded weights is what makes the stored numbers the model's.
 #pragma once
 
 #include <cerrno>
@@ -10,6 +16,7 @@
 #include <memory>
 #include <new>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "../network.hpp"
@@ -22,10 +29,26 @@ namespace hallucinate::io {
 namespace detail {
 
 // The tensors of one layer l: convs.l.{weight,bias} and bns.l.{weight,bias,running_mean,running_var,
-// num_batches_tracked}.
-enum Field { conv_weight, conv_bias, bn_weight, bn_bias, bn_mean, bn_var, bn_count, field_count };
+// num_batches_tracked}; an int8 file's convs.l.weight_scale.
+enum Field { conv_weight, conv_bias, bn_weight, bn_bias, bn_mean, bn_var, bn_count, conv_scale, field_count };
 constexpr const char* field_names[field_count] = {"weight", "bias", "weight", "bias", "running_mean", "running_var",
-                                                  "num_batches_tracked"};
+                                                  "num_batches_tracked", "weight_scale"};
+
+// A spec whose weights are not its scalar reads folded layers (the header above).
+template <class S>
+inline constexpr bool folded_file = !std::is_same<typename S::weight_storage, typename S::scalar>::value;
+template <class S>
+inline constexpr bool int8_file = std::is_same<typename S::weight_storage, Int8>::value;
+// Which tensors a file for S must have (num_batches_tracked may be there in a state_dict).
+template <class S>
+constexpr bool field_required(int f) noexcept {
+  if constexpr (folded_file<S>) return f == conv_weight || f == conv_bias || (f == conv_scale && int8_file<S>);
+  return f < bn_count;
+}
+template <class S>
+constexpr bool field_allowed(int f) noexcept {
+  return folded_file<S> ? field_required<S>(f) : f != conv_scale;
+}
 
 // "convs.3.bias" -> layer 3, conv_bias. False for any other name.
 // Removes "<module>." from the front of name; false if name does not start so.
@@ -52,8 +75,8 @@ inline bool parse_tensor_name(std::string_view name, int& layer, Field& field) n
     layer = layer * 10 + (name[i] - '0');
   }
   const std::string_view rest = name.substr(dot + 1);
-  for (int f = conv ? 0 : 2; f < (conv ? 2 : static_cast<int>(field_count)); ++f) {
-    if (rest == field_names[f]) {
+  for (int f = 0; f < static_cast<int>(field_count); ++f) {
+    if ((f == conv_weight || f == conv_bias || f == conv_scale) == conv && rest == field_names[f]) {
       field = static_cast<Field>(f);
       return true;
     }
@@ -98,14 +121,34 @@ Status collect_tensors(const SafetensorsView& file, FoundTensors<S>& found) noex
       status = Status::error(StatusCode::unexpected_tensor,
                              "unexpected tensor '%s': this network has %d layers (0..%d); the file's model is deeper",
                              shown.text, layers, layers - 1);
+    } else if (!field_allowed<S>(f)) {
+      if constexpr (folded_file<S>)
+        status = Status::error(StatusCode::unexpected_tensor,
+                               "unexpected tensor '%s': a %s weights file holds the folded layers only, %s.{0..%d}."
+                               "{weight,bias%s}",
+                               shown.text, weight_storage_name<typename S::weight_storage>(), torch_conv_name,
+                               layers - 1, int8_file<S> ? ",weight_scale" : "");
+      else
+        status = Status::error(StatusCode::unexpected_tensor,
+                               "unexpected tensor '%s': a weight scale belongs to an int8 file, and this spec stores "
+                               "%s weights",
+                               shown.text, weight_storage_name<typename S::weight_storage>());
     } else if (found.have[l][f]) {
       status = Status::error(StatusCode::duplicate_tensor, "tensor '%s' appears twice in the file", shown.text);
     } else {
       found.have[l][f] = true;
       found.tensor[l][f] = t;
+      constexpr DType stored = std::is_same<typename S::weight_storage, Fp16>::value   ? DType::F16
+                               : std::is_same<typename S::weight_storage, Int8>::value ? DType::I8
+                                                                                        : DType::unknown;
       if (f == bn_count) {
         if (t.elements() > 1)
           status = Status::error(StatusCode::shape_mismatch, "tensor '%s' should be a scalar", shown.text);
+      } else if (folded_file<S> && f == conv_weight) {
+        if (t.dtype != stored)
+          status = Status::error(StatusCode::unsupported_dtype, "tensor '%s' has dtype %s; a %s weights file has %s",
+                                 shown.text, ShortName(t.dtype_name).text,
+                                 weight_storage_name<typename S::weight_storage>(), stored == DType::F16 ? "F16" : "I8");
       } else if (!dtype_is_float(t.dtype)) {
         status = Status::error(StatusCode::unsupported_dtype, "tensor '%s' has dtype %s; expected F32, F64, F16 or BF16",
                                shown.text, ShortName(t.dtype_name).text);
@@ -117,15 +160,16 @@ Status collect_tensors(const SafetensorsView& file, FoundTensors<S>& found) noex
 }
 
 // Step 2: every tensor the layer table names is there, of the table's shape, with finite values (and
-// no negative variance).
+// no negative variance or scale).
 template <class S>
 Status check_shapes_and_values(const FoundTensors<S>& found) noexcept {
   for (const LayerDescription& d : S::layer_table()) {
     const int l = d.index;
-    for (int f = 0; f < bn_count; ++f) {
+    for (int f = 0; f < field_count; ++f) {
+      if (!field_required<S>(f)) continue;
       if (!found.have[l][f])
         return Status::error(StatusCode::missing_tensor, "tensor '%s.%d.%s' is missing from the file",
-                             f < bn_weight ? torch_conv_name : torch_batchnorm_name, l, field_names[f]);
+                             f < bn_weight || f == conv_scale ? torch_conv_name : torch_batchnorm_name, l, field_names[f]);
       const TensorInfo& t = found.tensor[l][f];
       TensorInfo want;
       want.rank = f == conv_weight ? 3 : 1;
@@ -151,9 +195,10 @@ Status check_shapes_and_values(const FoundTensors<S>& found) noexcept {
         if (!std::isfinite(v))
           return Status::error(StatusCode::bad_value, "tensor '%s' element %llu is %s", ShortName(t.name).text,
                                static_cast<unsigned long long>(i), std::isnan(v) ? "NaN" : "infinite");
-        if (f == bn_var && v < 0)
-          return Status::error(StatusCode::bad_value, "tensor '%s' element %llu is negative (%g): a variance cannot be",
-                               ShortName(t.name).text, static_cast<unsigned long long>(i), v);
+        if ((f == bn_var || f == conv_scale) && v < 0)
+          return Status::error(StatusCode::bad_value, "tensor '%s' element %llu is negative (%g): a %s cannot be",
+                               ShortName(t.name).text, static_cast<unsigned long long>(i), v,
+                               f == bn_var ? "variance" : "scale");
       }
     }
   }
@@ -177,6 +222,36 @@ Status check_no_overlap(const FoundTensors<S>& found) noexcept {
   return Status::success();
 }
 
+// A folded file's layer l (fp16 or int8): the stored numbers as they are, the bias and scale in the scalar.
+template <class S, int l>
+Status copy_folded(const TensorInfo* t, Network<S>* into) noexcept {
+  using scalar = typename S::scalar;
+  constexpr LayerDescription d = S::layer(l);
+  using L = typename Network<S>::template layer_type<l>;
+  for (int o = 0; o < d.out_channels; ++o) {
+    const std::size_t oi = static_cast<std::size_t>(o);
+    const scalar bias = static_cast<scalar>(t[conv_bias].value(oi));
+    scalar scale = scalar(1);
+    if constexpr (int8_file<S>) scale = static_cast<scalar>(t[conv_scale].value(oi));
+    if (!std::isfinite(bias) || !std::isfinite(scale))
+      return Status::error(StatusCode::bad_value, "layer %d channel %d: the bias or scale overflows the scalar type", l, o);
+    if (!into) continue;
+    auto& layer = NetworkWriter::layer<l>(*into);
+    layer.bias[oi] = bias;
+    if constexpr (int8_file<S>) layer.weight.scale[oi] = scale;
+    for (int i = 0; i < d.in_channels; ++i)
+      for (int k = 0; k < d.kernel; ++k) {
+        const std::size_t from = d.torch_index(o, i, k), to = L::packed_index(o, i, k);
+        const unsigned char* p = t[conv_weight].data + from * dtype_size(t[conv_weight].dtype);
+        if constexpr (int8_file<S>)
+          layer.weight.values[to] = static_cast<std::int8_t>(p[0]);
+        else
+          layer.weight.bits[to] = static_cast<std::uint16_t>(p[0] | (p[1] << 8));
+      }
+  }
+  return Status::success();
+}
+
 // Step 4 (into = nullptr: only check that every folded number fits the scalar) and step 5 (write them
 // into the network): fold BatchNorm, y = g (conv(x) - mean) / sqrt(var + eps) + b. Checking first
 // needs no second copy of the weights, which an embedded caller may have no room for.
@@ -190,6 +265,10 @@ Status fold_batchnorm(const FoundTensors<S>& found, double bn_eps, Network<S>* i
     using L = typename Network<S>::template layer_type<l>;
     if (!status) return;
     const TensorInfo* t = found.tensor[l];
+    if constexpr (folded_file<S>) {
+      status = copy_folded<S, l>(t, into);
+      return;
+    }
     for (int o = 0; o < d.out_channels; ++o) {
       const std::size_t oi = static_cast<std::size_t>(o);
       const double scale = t[bn_weight].value(oi) / std::sqrt(t[bn_var].value(oi) + bn_eps);
@@ -207,7 +286,8 @@ Status fold_batchnorm(const FoundTensors<S>& found, double bn_eps, Network<S>* i
             status = Status::error(StatusCode::bad_value, "layer %d: a folded weight overflows the scalar type", l);
             return;
           }
-          if (into) NetworkWriter::layer<l>(*into).weight[L::packed_index(o, i, k)] = w;
+          if constexpr (!folded_file<S>)
+            if (into) NetworkWriter::layer<l>(*into).weight[L::packed_index(o, i, k)] = w;
         }
     }
   });

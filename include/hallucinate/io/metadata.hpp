@@ -2,7 +2,8 @@
 // Keys (all optional, values are strings): beams, channels ("16,32,64,128"), kernel, stride,
 // encoder_padding, decoder_padding, output_padding (lists, one per layer), skip ("add" | "none"),
 // gamma ("2", "1/2", "0.5"), head ("point" | "laplace" | "laplace_mixture", head.hpp), components
-// (a mixture's K), max_range (metres), bn_eps, crc32 (the integrity checksum, below).
+// (a mixture's K), max_range (metres), bn_eps, crc32 (the integrity checksum, below), weight_storage
+// ("fp16" | "int8": the folded layers in that storage, io/load.hpp; absent: the PyTorch state_dict).
 // Other keys (provenance, ...) are free-form.
 #pragma once
 
@@ -276,6 +277,26 @@ Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) no
     if (!ok)
       return Status::error(StatusCode::bad_metadata,
                            "metadata 'max_range' = '%s' is not a positive number of metres this scalar type can hold", value);
+  }
+  // The weight storage must be the spec's: an int8 file read as floats (or floats as int8) would be garbage.
+  {
+    constexpr const char* spec_storage = weight_storage_name<typename S::weight_storage>();
+    const char* file_storage = "float";
+    if (get("weight_storage")) {
+      const std::string_view w = text();
+      if (w == "fp16") file_storage = "fp16";
+      else if (w == "int8") file_storage = "int8";
+      else
+        return Status::error(StatusCode::bad_metadata, "metadata 'weight_storage' = '%s'; expected 'fp16' or 'int8'",
+                             value);
+    }
+    if (!bad) return bad;
+    if (std::string_view(file_storage) != spec_storage)
+      return Status::error(StatusCode::storage_mismatch,
+                           "weights file stores %s weights%s, the spec %s weights (python/quantise_weights.py writes "
+                           "fp16 and int8 files)",
+                           file_storage, file.metadata_count("weight_storage") ? "" : " (no 'weight_storage' metadata)",
+                           spec_storage);
   }
   if (get("bn_eps")) {
     if (!detail::parse_number(text(), settings.bn_eps) || !(settings.bn_eps > 0))

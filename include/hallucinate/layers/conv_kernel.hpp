@@ -6,10 +6,14 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <utility>
 
 #include "geometry.hpp"
 #include "simd.hpp"
+#include "weight_storage.hpp"
 
 namespace hallucinate {
 
@@ -49,25 +53,59 @@ constexpr Blocking choose_blocking(int count, int out_vectors, int registers) {
 }
 
 #if HALLUCINATE_SIMD
-// Both block kernels' prologue: every accumulator of output vector v starts at its bias.
+// W lanes of packed weights from element `at` on, as the scalar (weight_storage.hpp): the scalar's own
+// array is loaded as it is; half and int8 are widened on the way into registers, so they stay small
+// in memory. An int8 layer's channel scale is applied once per output, in the block's epilogue.
+template <class Wd, class T, std::size_t N>
+HALLUCINATE_INLINE simd::vec<T, Wd> load_weights(const std::array<T, N>& w, long at) noexcept {
+  return simd::load<Wd>(w.data() + at);
+}
+template <class Wd, class T, std::size_t N>
+HALLUCINATE_INLINE simd::vec<T, Wd> load_weights(const Fp16Weights<T, N>& w, long at) noexcept {
+  static_assert(sizeof(T) == 4, "hallucinate: fp16 weights need a float scalar");
+  using U = typename simd::vector_of<std::uint32_t, Wd::bytes>::type;
+  using H = typename simd::vector_of<std::uint16_t, Wd::bytes / 2>::type;
+  H h;
+  std::memcpy(&h, w.bits.data() + at, sizeof h);
+  return half_bits_to_float<U, simd::vec<T, Wd>>(__builtin_convertvector(h, U),
+                                             [](U m) { return __builtin_convertvector(m, simd::vec<T, Wd>); });
+}
+template <class Wd, class T, std::size_t N, int Out>
+HALLUCINATE_INLINE simd::vec<T, Wd> load_weights(const Int8Weights<T, N, Out>& w, long at) noexcept {
+  static_assert(sizeof(T) == 4, "hallucinate: int8 weights need a float scalar");
+  using I32 = typename simd::vector_of<std::int32_t, Wd::bytes>::type;
+  using I16 = typename simd::vector_of<std::int16_t, Wd::bytes / 2>::type;
+  using I8 = typename simd::vector_of<std::int8_t, Wd::bytes / 4>::type;
+  I8 q;
+  std::memcpy(&q, w.values.data() + at, sizeof q);
+  // Through int16: the compilers widen each step in a few vector instructions, a direct int8 -> int32 lane by lane.
+  return __builtin_convertvector(__builtin_convertvector(__builtin_convertvector(q, I16), I32), simd::vec<T, Wd>);
+}
+
+// Both block kernels' prologue: every accumulator of output vector v starts at its bias (int8: at 0,
+// the bias comes after the scale).
 template <class Wd, int TB, int OB, class T, class L>
 HALLUCINATE_INLINE void start_with_bias(const L& layer, int v0, simd::vec<T, Wd> (&acc)[TB][OB]) noexcept {
   constexpr int W = simd::lanes<T, Wd>;
   for (int v = 0; v < OB; ++v) {
-    const simd::vec<T, Wd> b = simd::load<Wd>(layer.bias.data() + (v0 + v) * W);
+    const simd::vec<T, Wd> b = has_channel_scale<std::decay_t<decltype(layer.weight)>> ? simd::vec<T, Wd>{}
+                                                                      : simd::load<Wd>(layer.bias.data() + (v0 + v) * W);
     for (int j = 0; j < TB; ++j) acc[j][v] = b;
   }
 }
 
-// And their epilogue: [relu], [+ the skip input], store at the phase's output rows.
+// And their epilogue: [int8: * scale + bias], [relu], [+ the skip input], store at the phase's output rows.
 template <class Wd, class L, int P, int TB, int OB, bool Relu, bool Skip, class T>
-HALLUCINATE_INLINE void finish_block(simd::vec<T, Wd> (&acc)[TB][OB], int u0, int v0, T* y, const T* add) noexcept {
+HALLUCINATE_INLINE void finish_block(const L& layer, simd::vec<T, Wd> (&acc)[TB][OB], int u0, int v0, T* y,
+                                     const T* add) noexcept {
   constexpr int W = simd::lanes<T, Wd>, Out = L::out_channels;
   constexpr Phase ph = L::phase(P);
   for (int j = 0; j < TB; ++j) {
     const int t = ph.first + L::out_step * (u0 + j);
     for (int v = 0; v < OB; ++v) {
       simd::vec<T, Wd> r = acc[j][v];
+      if constexpr (has_channel_scale<std::decay_t<decltype(layer.weight)>>)
+        r = r * simd::load<Wd>(layer.weight.scale.data() + (v0 + v) * W) + simd::load<Wd>(layer.bias.data() + (v0 + v) * W);
       if constexpr (Relu) r = simd::relu<T>(r);
       if constexpr (Skip) r += simd::load<Wd>(add + t * Out + (v0 + v) * W);
       simd::store(y + t * Out + (v0 + v) * W, r);
@@ -85,11 +123,11 @@ HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, 
   start_with_bias<Wd, TB, OB, T>(layer, v0, acc);
   for (int q = 0; q < ph.taps; ++q) {
     const T* xr = x + (u0 * L::in_step + ph.offset[q]) * In;
-    const T* w = layer.weight.data() + static_cast<long>(ph.tap[q]) * In * Out + v0 * W;
+    const long w = static_cast<long>(ph.tap[q]) * In * Out + v0 * W;
     for (int i = 0; i < In; ++i) {
       V wv[OB];
 #pragma GCC unroll 8
-      for (int v = 0; v < OB; ++v) wv[v] = simd::load<Wd>(w + i * Out + v * W);
+      for (int v = 0; v < OB; ++v) wv[v] = load_weights<Wd>(layer.weight, w + i * Out + v * W);
 #pragma GCC unroll 16
       for (int j = 0; j < TB; ++j) {
         const V xb = simd::broadcast<Wd>(xr[j * L::in_step * In + i]);
@@ -98,7 +136,7 @@ HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, 
       }
     }
   }
-  finish_block<Wd, L, P, TB, OB, Relu, Skip>(acc, u0, v0, y, add);
+  finish_block<Wd, L, P, TB, OB, Relu, Skip>(layer, acc, u0, v0, y, add);
 }
 
 // Few output vectors (OB = 1 or 2, e.g. 16 or 32 channels in AVX-512): the block kernel would
@@ -120,7 +158,7 @@ HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, 
 #pragma GCC unroll 32
     for (int q = 0; q < ph.taps; ++q)
 #pragma GCC unroll 8
-      for (int v = 0; v < OB; ++v) w[q][v] = simd::load<Wd>(layer.weight.data() + (ph.tap[q] * In + i) * Out + (v0 + v) * W);
+      for (int v = 0; v < OB; ++v) w[q][v] = load_weights<Wd>(layer.weight, (ph.tap[q] * In + i) * Out + (v0 + v) * W);
 #pragma GCC unroll 64
     for (int r = low; r <= (TB - 1) * S + high; ++r) {
       const V xb = simd::broadcast<Wd>(xr[r * In + i]);
@@ -133,7 +171,7 @@ HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, 
       }
     }
   }
-  finish_block<Wd, L, P, TB, OB, Relu, Skip>(acc, u0, v0, y, add);
+  finish_block<Wd, L, P, TB, OB, Relu, Skip>(layer, acc, u0, v0, y, add);
 }
 
 // Positions [U0, U1) of phase P.
@@ -174,31 +212,38 @@ HALLUCINATE_INLINE void run_phase_single_output(const L& layer, const T* x, T* y
     V acc = V{};
     for (int q = 0; q < ph.taps; ++q) {
       const T* xr = x + (u * L::in_step + ph.offset[q]) * In;
-      const T* w = layer.weight.data() + ph.tap[q] * In;
-      for (int i = 0; i < In; i += W) acc += simd::load<Wd>(xr + i) * simd::load<Wd>(w + i);
+      const long w = ph.tap[q] * In;
+      for (int i = 0; i < In; i += W) acc += simd::load<Wd>(xr + i) * load_weights<Wd>(layer.weight, w + i);
     }
-    y[ph.first + L::out_step * u] = layer.bias[0] + simd::sum<T>(acc);
+    if constexpr (has_channel_scale<std::decay_t<decltype(layer.weight)>>)
+      y[ph.first + L::out_step * u] = layer.bias[0] + layer.weight.scale[0] * simd::sum<T>(acc);
+    else
+      y[ph.first + L::out_step * u] = layer.bias[0] + simd::sum<T>(acc);
   }
 }
 #endif
 
 // The portable fallback, and the path for channel counts that are not a multiple of the vector width.
+// It is also the reference the vector kernels are held to, for every weight storage.
 template <class L, int P, int U0, int U1, bool Relu, bool Skip, class T>
 inline void run_phase_plain(const L& layer, const T* x, T* y, const T* add) noexcept {
   constexpr int In = L::in_channels, Out = L::out_channels;
+  constexpr bool scaled = has_channel_scale<std::decay_t<decltype(layer.weight)>>;
   constexpr Phase ph = L::phase(P);
   for (int u = U0; u < U1; ++u) {
     T acc[Out];
-    for (int o = 0; o < Out; ++o) acc[o] = layer.bias[static_cast<std::size_t>(o)];
+    for (int o = 0; o < Out; ++o) acc[o] = scaled ? T(0) : layer.bias[static_cast<std::size_t>(o)];
     for (int q = 0; q < ph.taps; ++q) {
       const T* xr = x + (u * L::in_step + ph.offset[q]) * In;
-      const T* w = layer.weight.data() + ph.tap[q] * In * Out;
+      const std::size_t w = static_cast<std::size_t>(ph.tap[q]) * In * Out;
       for (int i = 0; i < In; ++i)
-        for (int o = 0; o < Out; ++o) acc[o] += xr[i] * w[i * Out + o];
+        for (int o = 0; o < Out; ++o)
+          acc[o] += xr[i] * stored_weight(layer.weight, w + static_cast<std::size_t>(i * Out + o));
     }
     const int t = ph.first + L::out_step * u;
     for (int o = 0; o < Out; ++o) {
       T r = acc[o];
+      if constexpr (scaled) r = r * layer.weight.scale[static_cast<std::size_t>(o)] + layer.bias[static_cast<std::size_t>(o)];
       if constexpr (Relu) r = r > T(0) ? r : T(0);
       if constexpr (Skip) r += add[t * Out + o];
       y[t * Out + o] = r;

@@ -1,6 +1,6 @@
 // One convolution layer with its BatchNorm folded in, of either kind (Conv1d, ConvTranspose1d):
-// the packed weights [kernel][in][out] (out contiguous), the bias [out], and the phases the kernel
-// (conv_kernel.hpp) runs. Its lengths come from the layer table (a ring's differ from PyTorch's); its
+// the packed weights [kernel][in][out] (out contiguous) in the spec's storage (weight_storage.hpp),
+// the bias [out], and the phases the kernel (conv_kernel.hpp) runs. Its lengths come from the layer table (a ring's differ from PyTorch's); its
 // margins are the input rows it reads outside [0, length_in), which must exist and hold the padding.
 #pragma once
 
@@ -9,13 +9,16 @@
 
 #include "conv_kernel.hpp"
 #include "geometry.hpp"
+#include "weight_storage.hpp"
 
 namespace hallucinate {
 
-template <LayerKind Kind, class T, int In, int Out, int Kernel, int Stride, int Padding, int LengthIn, int LengthOut>
+template <LayerKind Kind, class T, int In, int Out, int Kernel, int Stride, int Padding, int LengthIn, int LengthOut,
+          class Storage = T>
 struct ConvLayer {
   static_assert(Kernel <= Phase::max_taps, "hallucinate: kernel larger than Phase::max_taps");
   static constexpr LayerKind kind = Kind;
+  using storage = Storage;
   static constexpr bool transposed = Kind == LayerKind::conv_transpose1d;
   static constexpr int in_channels = In;
   static constexpr int out_channels = Out;
@@ -31,7 +34,7 @@ struct ConvLayer {
   static constexpr int in_step = layer_in_step(Kind, Stride), out_step = layer_out_step(Kind, Stride);
   static constexpr Phase phase(int p) { return layer_phase(Kind, p, Kernel, Stride, Padding, LengthOut); }
 
-  alignas(64) std::array<T, static_cast<std::size_t>(Kernel) * In * Out> weight{};
+  alignas(64) stored_weights_t<Storage, T, static_cast<std::size_t>(Kernel) * In * Out, Out> weight{};
   alignas(64) std::array<T, Out> bias{};
 
   // Where PyTorch's weight element (o, i, k) lives in the packed array.

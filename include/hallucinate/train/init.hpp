@@ -19,9 +19,10 @@ namespace hallucinate::train {
 namespace detail {
 template <class S>
 struct point_spec_of;
-template <int B, class Ch, class E, class D, class O, int K, int St, Skip Sk, class G, class Sc, Boundary Bd, int TB>
-struct point_spec_of<Spec<B, Ch, E, D, O, K, St, Sk, G, Sc, Bd, TB>> {
-  using type = Spec<B, Ch, E, D, O, K, St, Sk, typename head_of_t<G>::gamma, Sc, Bd, TB>;
+template <int B, class Ch, class E, class D, class O, int K, int St, Skip Sk, class G, class Sc, Boundary Bd, int TB,
+          class W>
+struct point_spec_of<Spec<B, Ch, E, D, O, K, St, Sk, G, Sc, Bd, TB, W>> {
+  using type = Spec<B, Ch, E, D, O, K, St, Sk, typename head_of_t<G>::gamma, Sc, Bd, TB, W>;
 };
 }  // namespace detail
 // S's encoder and decoder with the point head of S's gamma: the model a distributional S starts from.
