@@ -134,6 +134,22 @@ inline std::string head_option_of(const std::string& head, const std::string& co
                 " is not one this program is built for (" + head_options_text + ")");
 }
 
+// f(Spec{}) for FloatSpec with the weights a file's metadata weight_storage names ("float", "fp16",
+// "int8"); fp16 and int8 are built for the two shipped models' specs (table1.hpp's smaller_weights).
+template <class FloatSpec, class F>
+void with_weight_storage(FloatSpec, const std::string& storage, F&& f) {
+  if (storage == "float") return f(FloatSpec{});
+  if (storage != "fp16" && storage != "int8")
+    throw Failure("metadata weight_storage '" + storage + "' is not fp16 or int8");
+  if constexpr (std::is_same<FloatSpec, DefaultSpec>::value || std::is_same<FloatSpec, DeepMixtureSpec>::value) {
+    if (storage == "fp16") return f(typename FloatSpec::template with_weight_storage<Fp16>{});
+    return f(typename FloatSpec::template with_weight_storage<Int8>{});
+  } else {
+    throw Failure(storage + " weights are built for the paper's configuration (DefaultSpec) and the shipped model "
+                  "(DeepMixtureSpec) only");
+  }
+}
+
 // with_spec, with the head: calls f(Spec{}) for the float spec of these settings.
 template <class F>
 void with_head_spec(int beams, const std::string& skip, const std::string& gamma, const std::string& head, F&& f) {

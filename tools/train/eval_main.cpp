@@ -106,7 +106,9 @@ int run(int argc, char** argv) {
   auto print_beams = [](const std::string& name, const train::Calibration& c) {
     std::printf("calibration %s beams all %lld hidden %lld near_hidden %lld\n", name.c_str(), c.beams[0], c.beams[1], c.beams[2]);
   };
-  cli::with_head_spec(beams, meta(view, "skip", "add"), meta(view, "gamma", "2"), head, [&](auto spec) {
+  const std::string storage = meta(view, "weight_storage", "float");
+  cli::with_head_spec(beams, meta(view, "skip", "add"), meta(view, "gamma", "2"), head, [&](auto float_spec) {
+   cli::with_weight_storage(float_spec, storage, [&](auto spec) {
     using S = decltype(spec);
     auto net = std::make_unique<Network<S>>();
     if (const Status s = io::load_safetensors(bytes.data(), bytes.size(), *net); !s) throw Failure(weights + ": " + s.message());
@@ -141,6 +143,7 @@ int run(int argc, char** argv) {
         csv_row(name, pinball ? q : NAN, c, 0);
       }
     }
+   });
   });
   if (!csv_path.empty()) {
     std::FILE* f = std::fopen(csv_path.c_str(), "wb");
