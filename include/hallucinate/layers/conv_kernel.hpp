@@ -27,26 +27,41 @@ struct Blocking {
   int positions = 1, vectors = 1;  // TB, OB
 };
 
-// Picks TB x OB for one phase by a two-port model (FMAs vs. loads + broadcasts, two of each a cycle),
-// under the register budget; evaluated at compile time.
+// Picks TB x OB for one phase by a model of one input row's cost in a block, in half cycles (two
+// FMAs and two loads a cycle): its TB x OB FMAs or its loads (OB weight vectors, TB broadcasts),
+// whichever is more, and at least 12 for the FMA latency (each accumulator waits for its previous
+// FMA: blocks of fewer than 12 accumulators leave the FMA units idle). Ties go to the lower cost
+// without that floor. Accumulators, weights and a broadcast must fit the registers, but for one
+// register more when OB > TB: the compiler then reads one weight vector from memory at each of its
+// TB uses (with TB >= OB it would spill an accumulator). Evaluated at compile time.
 constexpr Blocking choose_blocking(int count, int out_vectors, int registers) {
+  constexpr long latency_floor = 12;
   Blocking best;
   if (count < 1) return best;
-  long best_cost = -1;
+  long best_cost = -1, best_unfloored = -1;
   for (int ob = 1; ob <= 8 && ob <= out_vectors; ob *= 2) {
     if (out_vectors % ob != 0) continue;
-    int tb = (registers - ob - 1) / ob;
-    if (tb > 14) tb = 14;
-    if (tb < 1) tb = 1;
-    if (tb > count) tb = count;
-    auto block_cost = [&](int positions) {
-      const long fma = static_cast<long>(positions) * ob, loads = positions + ob;
-      return fma > loads ? fma : loads;
+    int tb_max = 1;
+    while (tb_max < 14 && tb_max < count &&
+           ((tb_max + 1) * ob + ob + 1 <= registers || ((tb_max + 1) * ob + ob <= registers && tb_max + 1 < ob)))
+      ++tb_max;
+    auto block_cost = [&](int positions, long floor) {
+      const long fma = static_cast<long>(positions) * ob;
+      const long loads = positions + ob + (fma + ob + 1 > registers ? positions : 0);
+      const long c = fma > loads ? fma : loads;
+      return c > floor ? c : floor;
     };
-    const long cost = (out_vectors / ob) * ((count / tb) * block_cost(tb) + (count % tb ? block_cost(count % tb) : 0));
-    if (best_cost < 0 || cost < best_cost) {
-      best_cost = cost;
-      best = Blocking{tb, ob};
+    auto phase_cost = [&](int tb, long floor) {
+      return (out_vectors / ob) *
+             ((count / tb) * block_cost(tb, floor) + (count % tb ? block_cost(count % tb, floor) : 0));
+    };
+    for (int tb = tb_max; tb >= 1; --tb) {
+      const long cost = phase_cost(tb, latency_floor), unfloored = phase_cost(tb, 0);
+      if (best_cost < 0 || cost < best_cost || (cost == best_cost && unfloored < best_unfloored)) {
+        best_cost = cost;
+        best_unfloored = unfloored;
+        best = Blocking{tb, ob};
+      }
     }
   }
   return best;
@@ -130,7 +145,7 @@ HALLUCINATE_INLINE void block(const L& layer, int u0, int v0, const T* x, T* y, 
       for (int v = 0; v < OB; ++v) wv[v] = load_weights<Wd>(layer.weight, w + i * Out + v * W);
 #pragma GCC unroll 16
       for (int j = 0; j < TB; ++j) {
-        const V xb = simd::broadcast<Wd>(xr[j * L::in_step * In + i]);
+        const T xb = xr[j * L::in_step * In + i];  // a scalar, so the broadcast is a load (no add of 0)
 #pragma GCC unroll 8
         for (int v = 0; v < OB; ++v) acc[j][v] += xb * wv[v];
       }
@@ -161,7 +176,7 @@ HALLUCINATE_INLINE void block_reuse(const L& layer, int u0, int v0, const T* x, 
       for (int v = 0; v < OB; ++v) w[q][v] = load_weights<Wd>(layer.weight, (ph.tap[q] * In + i) * Out + (v0 + v) * W);
 #pragma GCC unroll 64
     for (int r = low; r <= (TB - 1) * S + high; ++r) {
-      const V xb = simd::broadcast<Wd>(xr[r * In + i]);
+      const T xb = xr[r * In + i];
 #pragma GCC unroll 32
       for (int q = 0; q < ph.taps; ++q) {
         const int d = r - ph.offset[q];  // a constant once unrolled: no branch survives
