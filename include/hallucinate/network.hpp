@@ -26,7 +26,7 @@ template <class S, int l>
 struct layer_of {
   static constexpr LayerDescription d = S::layer(l);
   using type = ConvLayer<d.kind, typename S::scalar, d.in_channels, d.out_channels, d.kernel, d.stride, d.padding,
-                         d.length_in, d.length_out, typename S::weight_storage>;
+                         d.length_in, d.length_out, typename S::template layer_weight_storage<l>>;
 };
 // Activation l is the input of layer l (activation 0 is the scan itself), with the margin rows its
 // reader reads outside the beams.

@@ -158,6 +158,10 @@ struct Spec {
   template <int OtherBeams, Boundary OtherBoundary>
   using with_boundary = Spec<OtherBeams, Ch, EncPad, DecPad, OutPad, Kernel, Stride, SkipMode, Gamma, Scalar_,
                              OtherBoundary, TrainedBeams, WeightStorage_>;
+  // Layer l's weight storage: Int8 keeps the first and last layers in the scalar (weight_storage.hpp).
+  template <int l>
+  using layer_weight_storage =
+      std::conditional_t<keeps_scalar_weights<WeightStorage_>(l, 2 * Ch::size), Scalar_, WeightStorage_>;
   // The same network with its weights kept otherwise (Fp16, Int8, or back to Scalar).
   template <class OtherStorage>
   using with_weight_storage = Spec<Beams, Ch, EncPad, DecPad, OutPad, Kernel, Stride, SkipMode, Gamma, Scalar_,

@@ -1,8 +1,10 @@
 """Smaller weights (include/hallucinate/layers/weight_storage.hpp): each layer's BatchNorm folded into
 its convolution in float64, as the C++ loader folds it, then stored as fp16, or as int8 with one scale
-per output channel (the largest |weight| of the channel maps to 127, rounded to nearest). The file
-holds the folded layers only (convs.<l>.weight F16 or I8 in PyTorch's shape, convs.<l>.weight_scale F32
-[out] for int8, convs.<l>.bias F32 [out]) and metadata weight_storage = "fp16" | "int8".
+per output channel (the largest |weight| of the channel maps to 127, rounded to nearest), but for the
+first and last layers, which int8 keeps in float (weight_storage.hpp's keeps_scalar_weights). The file
+holds the folded layers only (convs.<l>.weight F16, I8 or, for those two, F32 in PyTorch's shape,
+convs.<l>.weight_scale F32 [out] for the int8 layers, convs.<l>.bias F32 [out]) and metadata
+weight_storage = "fp16" | "int8".
 
 dequantised_raw() is the PyTorch reference of such a file: the model with the stored numbers as its
 weights (q * scale for int8), the last layer's output before the head."""
@@ -38,6 +40,7 @@ def quantise(model, storage):
     if storage not in STORAGES:
         raise ValueError(f"storage must be one of {STORAGES}, not {storage!r}")
     tensors = {}
+    layers = len(model.convs)
     for l, ((w, b), conv) in enumerate(zip(fold(model), model.convs)):
         # The C++ loader rounds the folded double to the scalar first; so does this.
         w32 = w.float()
@@ -46,6 +49,8 @@ def quantise(model, storage):
             if not torch.isfinite(w32.half()).all():
                 raise ValueError(f"layer {l}: a folded weight does not fit fp16 (|w| > 65504)")
             tensors[f"convs.{l}.weight"] = w32.half()
+        elif l in (0, layers - 1):  # int8 keeps the first and last layers in float
+            tensors[f"convs.{l}.weight"] = w32
         else:
             axis = _out_axis(conv)
             dims = [d for d in range(3) if d != axis]
@@ -72,7 +77,7 @@ def dequantised_raw(model, tensors, storage, x, dtype=torch.float64):
     layers = []
     for l, conv in enumerate(model.convs):
         w = tensors[f"convs.{l}.weight"].to(dtype)
-        if storage == "int8":
+        if f"convs.{l}.weight_scale" in tensors:
             shape = [1, 1, 1]
             shape[_out_axis(conv)] = -1
             w = w * tensors[f"convs.{l}.weight_scale"].to(dtype).reshape(shape)

@@ -397,10 +397,15 @@ TEST_CASE("a quantised file's every bad tensor is one clear line, and the networ
   std::string dropped = h;
   dropped.erase(dropped.find(scale), scale.size() + 1);  // and its comma
   expect(load<Int8Spec>(with_header(b, dropped)), StatusCode::missing_tensor, {"convs.3.weight_scale"});
-  // Weights of another dtype than the storage's.
-  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"convs.0.weight\":{\"dtype\":\"I8\"",
-                                                     "\"convs.0.weight\":{\"dtype\":\"U8\""))),
-         StatusCode::unsupported_dtype, {"convs.0.weight", "U8", "I8"});
+  // Weights of another dtype than the storage's; the first and last layers are float in an int8 file.
+  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"convs.1.weight\":{\"dtype\":\"I8\"",
+                                                     "\"convs.1.weight\":{\"dtype\":\"U8\""))),
+         StatusCode::unsupported_dtype, {"convs.1.weight", "U8", "I8"});
+  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"convs.7.weight\":{\"dtype\":\"F32\"",
+                                                     "\"convs.7.weight\":{\"dtype\":\"I32\""))),
+         StatusCode::unsupported_dtype, {"convs.7.weight", "I32"});
+  expect(load<Int8Spec>(with_header(b, replace_once(h, "\"convs.0.bias\"", "\"convs.0.weight_scale\""))),
+         StatusCode::unexpected_tensor, {"convs.0.weight_scale", "not the first and last"});
   // A BatchNorm tensor: a quantised file holds folded layers only.
   expect(load<Int8Spec>(with_header(b, replace_once(h, "\"convs.5.bias\"", "\"bns.5.bias\""))),
          StatusCode::unexpected_tensor, {"bns.5.bias", "folded"});

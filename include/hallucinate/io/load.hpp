@@ -3,8 +3,9 @@
 // whole file has been validated, so a failed load leaves it exactly as it was.
 // A spec with fp16 or int8 weights (layers/weight_storage.hpp) reads a file of folded layers instead
 // (python/quantise_weights.py writes one), with metadata weight_storage "fp16" or "int8":
-//   convs.<l>.weight        F16 or I8, PyTorch's shape: the folded weight (int8: q, weight = q * scale)
-//   convs.<l>.weight_scale  F32 [out], int8 only: each output channel's scale
+//   convs.<l>.weight        F16 or I8, PyTorch's shape: the folded weight (int8: q, weight = q * scale;
+//                           an int8 file's first and last layers F32, weight_storage.hpp)
+//   convs.<l>.weight_scale  F32 [out], int8 layers only: each output channel's scale
 //   convs.<l>.bias          F32 [out]: the folded bias
 // and no BatchNorm tensors: quantising the folded weights is what makes the stored numbers the model's.
 #pragma once
@@ -39,15 +40,20 @@ template <class S>
 inline constexpr bool folded_file = !std::is_same<typename S::weight_storage, typename S::scalar>::value;
 template <class S>
 inline constexpr bool int8_file = std::is_same<typename S::weight_storage, Int8>::value;
-// Which tensors a file for S must have (num_batches_tracked may be there in a state_dict).
+// Layer l of an int8 file stores int8 (not the scalar, as its first and last layers do).
 template <class S>
-constexpr bool field_required(int f) noexcept {
-  if constexpr (folded_file<S>) return f == conv_weight || f == conv_bias || (f == conv_scale && int8_file<S>);
+constexpr bool int8_layer(int l) noexcept {
+  return int8_file<S> && !keeps_scalar_weights<typename S::weight_storage>(l, S::layers);
+}
+// Which tensors of layer l a file for S must have (num_batches_tracked may be there in a state_dict).
+template <class S>
+constexpr bool field_required(int f, int l) noexcept {
+  if constexpr (folded_file<S>) return f == conv_weight || f == conv_bias || (f == conv_scale && int8_layer<S>(l));
   return f < bn_count;
 }
 template <class S>
-constexpr bool field_allowed(int f) noexcept {
-  return folded_file<S> ? field_required<S>(f) : f != conv_scale;
+constexpr bool field_allowed(int f, int l) noexcept {
+  return folded_file<S> ? field_required<S>(f, l) : f != conv_scale;
 }
 
 // "convs.3.bias" -> layer 3, conv_bias. False for any other name.
@@ -121,13 +127,13 @@ Status collect_tensors(const SafetensorsView& file, FoundTensors<S>& found) noex
       status = Status::error(StatusCode::unexpected_tensor,
                              "unexpected tensor '%s': this network has %d layers (0..%d); the file's model is deeper",
                              shown.text, layers, layers - 1);
-    } else if (!field_allowed<S>(f)) {
+    } else if (!field_allowed<S>(f, l)) {
       if constexpr (folded_file<S>)
         status = Status::error(StatusCode::unexpected_tensor,
                                "unexpected tensor '%s': a %s weights file holds the folded layers only, %s.{0..%d}."
                                "{weight,bias%s}",
                                shown.text, weight_storage_name<typename S::weight_storage>(), torch_conv_name,
-                               layers - 1, int8_file<S> ? ",weight_scale" : "");
+                               layers - 1, int8_file<S> ? ",weight_scale (not the first and last layers)" : "");
       else
         status = Status::error(StatusCode::unexpected_tensor,
                                "unexpected tensor '%s': a weight scale belongs to an int8 file, and this spec stores "
@@ -144,7 +150,7 @@ Status collect_tensors(const SafetensorsView& file, FoundTensors<S>& found) noex
       if (f == bn_count) {
         if (t.elements() > 1)
           status = Status::error(StatusCode::shape_mismatch, "tensor '%s' should be a scalar", shown.text);
-      } else if (folded_file<S> && f == conv_weight) {
+      } else if (folded_file<S> && f == conv_weight && (stored == DType::F16 || int8_layer<S>(l))) {
         if (t.dtype != stored)
           status = Status::error(StatusCode::unsupported_dtype, "tensor '%s' has dtype %s; a %s weights file has %s",
                                  shown.text, ShortName(t.dtype_name).text,
@@ -166,7 +172,7 @@ Status check_shapes_and_values(const FoundTensors<S>& found) noexcept {
   for (const LayerDescription& d : S::layer_table()) {
     const int l = d.index;
     for (int f = 0; f < field_count; ++f) {
-      if (!field_required<S>(f)) continue;
+      if (!field_required<S>(f, l)) continue;
       if (!found.have[l][f])
         return Status::error(StatusCode::missing_tensor, "tensor '%s.%d.%s' is missing from the file",
                              f < bn_weight || f == conv_scale ? torch_conv_name : torch_batchnorm_name, l, field_names[f]);
@@ -231,20 +237,23 @@ Status copy_folded(const TensorInfo* t, Network<S>* into) noexcept {
   for (int o = 0; o < d.out_channels; ++o) {
     const std::size_t oi = static_cast<std::size_t>(o);
     const scalar bias = static_cast<scalar>(t[conv_bias].value(oi));
+    constexpr bool int8 = int8_layer<S>(l);
     scalar scale = scalar(1);
-    if constexpr (int8_file<S>) scale = static_cast<scalar>(t[conv_scale].value(oi));
+    if constexpr (int8) scale = static_cast<scalar>(t[conv_scale].value(oi));
     if (!std::isfinite(bias) || !std::isfinite(scale))
       return Status::error(StatusCode::bad_value, "layer %d channel %d: the bias or scale overflows the scalar type", l, o);
     if (!into) continue;
     auto& layer = NetworkWriter::layer<l>(*into);
     layer.bias[oi] = bias;
-    if constexpr (int8_file<S>) layer.weight.scale[oi] = scale;
+    if constexpr (int8) layer.weight.scale[oi] = scale;
     for (int i = 0; i < d.in_channels; ++i)
       for (int k = 0; k < d.kernel; ++k) {
         const std::size_t from = d.torch_index(o, i, k), to = L::packed_index(o, i, k);
         const unsigned char* p = t[conv_weight].data + from * dtype_size(t[conv_weight].dtype);
-        if constexpr (int8_file<S>)
+        if constexpr (int8)
           layer.weight.values[to] = static_cast<std::int8_t>(p[0]);
+        else if constexpr (int8_file<S>)  // a layer kept in the scalar (checked finite in step 2)
+          layer.weight[to] = static_cast<scalar>(t[conv_weight].value(from)), (void)p;
         else
           layer.weight.bits[to] = static_cast<std::uint16_t>(p[0] | (p[1] << 8));
       }

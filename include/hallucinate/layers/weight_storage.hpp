@@ -27,6 +27,14 @@ template <class Storage, class Scalar>
 inline constexpr bool is_weight_storage =
     std::is_same<Storage, Scalar>::value || std::is_same<Storage, Fp16>::value || std::is_same<Storage, Int8>::value;
 
+// Int8 keeps the network's first and last layers (the scan's one input channel, the head's few
+// output channels; a fraction of a percent of the weights) in the scalar: rounding them to int8 moved
+// the navigation benchmark's collisions, rounding the others did not (docs/smaller_weights.md).
+template <class Storage>
+constexpr bool keeps_scalar_weights(int layer, int layers) noexcept {
+  return std::is_same<Storage, Int8>::value && (layer == 0 || layer == layers - 1);
+}
+
 // The name a weights file's metadata gives the storage ("weight_storage", io/metadata.hpp).
 template <class Storage>
 constexpr const char* weight_storage_name() noexcept {
