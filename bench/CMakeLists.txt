@@ -8,6 +8,13 @@ add_executable(hallucinate_bench core_bench.cpp ring_bench.cpp)
 target_link_libraries(hallucinate_bench PRIVATE hallucinate::hallucinate benchmark::benchmark Threads::Threads)
 target_compile_options(hallucinate_bench PRIVATE ${HALLUCINATE_BENCH_FLAGS})
 target_compile_definitions(hallucinate_bench PRIVATE HALLUCINATE_GOLDEN_DIR="${CMAKE_BINARY_DIR}/golden")
+# The same network built with the library's default flags (no -march), so that its run-time
+# dispatch is timed against the -march=native build in the same run: a shared library whose symbols
+# are hidden but its entry points (default_build.hpp), since the two builds' inline functions differ.
+add_library(hallucinate_default_build SHARED default_build.cpp)
+target_link_libraries(hallucinate_default_build PRIVATE hallucinate::hallucinate)
+set_target_properties(hallucinate_default_build PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(hallucinate_bench PRIVATE hallucinate_default_build)
 if(TARGET hallucinate_goldens)
   add_dependencies(hallucinate_bench hallucinate_goldens)
 endif()

@@ -6,12 +6,14 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <hallucinate/hallucinate.hpp>
 
 #include "../tests/support/files.hpp"
 #include "../tests/support/reference_network.hpp"
+#include "default_build.hpp"
 #include "peak.hpp"
 
 namespace hallucinate::bench {
@@ -120,6 +122,36 @@ void BM_PlainReference(benchmark::State& state) {
                  cpu_seconds() - start);
 }
 BENCHMARK(BM_PlainReference)->Unit(benchmark::kMicrosecond);
+
+// BM_SingleScan/0 through the default-flags build (default_build.hpp): the dispatch's own choice,
+// against this -march=native binary in the same run, and each x86 instruction set forced, its
+// efficiency against its own FMA peak measured in this process.
+void BM_DefaultBuild(benchmark::State& state, const char* isa) {
+  namespace db = default_build;
+  const std::unique_ptr<db::Scanner, void (*)(db::Scanner*)> scanner(
+      db::make_scanner(test::golden("authors_add_g2.safetensors").c_str(), isa), db::destroy);
+  if (!scanner) {
+    state.SkipWithError("golden weights missing, or the CPU lacks this instruction set");
+    return;
+  }
+  const Net::Scan in = make_scan(Input::walls);
+  Net::Scan out{};
+  const double start = cpu_seconds();
+  for (auto _ : state) {
+    db::infer(*scanner, in.data(), out.data());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  const double gflops = static_cast<double>(state.iterations()) * flops_per_scan / (cpu_seconds() - start) * 1e-9;
+  const double peak = isa != nullptr ? db::peak_gflops(isa) : measured_peak_gflops();
+  state.counters["GFLOPs"] = gflops;
+  state.counters["efficiency"] = gflops / peak;
+  state.counters["peak_GFLOPs"] = peak;
+  state.SetLabel(std::string("default flags, ") + db::isa_name(*scanner));
+}
+BENCHMARK_CAPTURE(BM_DefaultBuild, dispatch, nullptr)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DefaultBuild, avx2, "avx2")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DefaultBuild, sse2, "sse2")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace hallucinate::bench

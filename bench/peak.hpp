@@ -1,5 +1,6 @@
 // This machine's single-core FMA peak, measured by a kernel of independent vector FMAs at the widest
-// width the compiler targets: the yardstick for every efficiency counter in the suite.
+// width the compiler targets (or at another width Wd, compiled for its instruction set by the
+// caller: default_build.cpp): the yardstick for every efficiency counter in the suite.
 #pragma once
 
 #include <ctime>
@@ -17,12 +18,13 @@ inline double cpu_seconds() {
 }
 
 // GFLOP/s of `rounds` x (accumulators x lanes) FMAs, two FLOPs each.
+template <class Wd = simd::native_width>
 inline double fma_gflops(long rounds) {
-  using V = simd::vec<float>;
-  constexpr int accumulators = simd::registers - 4;  // enough to hide FMA latency, no spills
+  using V = simd::vec<float, Wd>;
+  constexpr int accumulators = Wd::registers - 4;  // enough to hide FMA latency, no spills
   V acc[accumulators];
-  for (int a = 0; a < accumulators; ++a) acc[a] = simd::broadcast(0.01f * static_cast<float>(a + 1));
-  const V m = simd::broadcast(0.999999f), c = simd::broadcast(1e-7f);
+  for (int a = 0; a < accumulators; ++a) acc[a] = simd::broadcast<Wd>(0.01f * static_cast<float>(a + 1));
+  const V m = simd::broadcast<Wd>(0.999999f), c = simd::broadcast<Wd>(1e-7f);
   const double start = cpu_seconds();
   for (long r = 0; r < rounds; ++r) {
 #pragma GCC unroll 32
@@ -32,7 +34,7 @@ inline double fma_gflops(long rounds) {
   float sink = 0;
   for (int a = 0; a < accumulators; ++a) sink += acc[a][0];
   benchmark::DoNotOptimize(sink);
-  return 2.0 * accumulators * simd::lanes<float> * static_cast<double>(rounds) / seconds * 1e-9;
+  return 2.0 * accumulators * simd::lanes<float, Wd> * static_cast<double>(rounds) / seconds * 1e-9;
 }
 
 // Best of several short runs (the machine is shared: the best run is the one nothing interrupted).

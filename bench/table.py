@@ -53,6 +53,15 @@ def main(path):
     if single:
         print(f"- single-scan efficiency: **{single['efficiency']:.3f}** of the measured FMA peak "
               f"({single.get('peak_GFLOPs', 0):.0f} GFLOP/s)")
+    default = rows.get("BM_DefaultBuild/dispatch")
+    if single and default:
+        print(f"- the default-flags build (no -march; the dispatch ran {default.get('label', '?').split(', ')[-1]}) / "
+              f"the -march=native single scan, CPU time: **{default['cpu_time'] / single['cpu_time']:.3f}x**")
+    for isa in ("avx2", "sse2"):
+        forced = rows.get(f"BM_DefaultBuild/{isa}")
+        if forced:
+            print(f"- the default-flags build forced to {isa}: {forced['cpu_time']:.1f} us, **{forced['efficiency']:.3f}** "
+                  f"of the {isa} FMA peak measured in the same run ({forced.get('peak_GFLOPs', 0):.0f} GFLOP/s)")
 
 
 if __name__ == "__main__":
