@@ -6,31 +6,32 @@ cmake_minimum_required(VERSION 3.16)
 project(hallucinate_mcu CXX)
 
 set(HALLUCINATE_EMBED "" CACHE FILEPATH "hallucinate-embed built for the build machine (tools/embed)")
-set(HALLUCINATE_MCU_GOLDEN_DIR "" CACHE PATH "Where python/make_goldens.py wrote the goldens")
-# The model: the spec type, its weights file and the golden scans PyTorch ran through the same weights.
-set(HALLUCINATE_MCU_SPEC "hallucinate::DefaultSpec" CACHE STRING "The firmware's Network spec")
-set(HALLUCINATE_MCU_WEIGHTS "${HALLUCINATE_MCU_GOLDEN_DIR}/authors_add_g2.safetensors" CACHE FILEPATH "Weights")
-set(HALLUCINATE_MCU_SCANS "${HALLUCINATE_MCU_GOLDEN_DIR}/authors_add_g2.io.safetensors" CACHE FILEPATH
-    "PyTorch's inputs and outputs for those weights")
+set(HALLUCINATE_MCU_GOLDEN_DIR "" CACHE PATH "Where python/make_goldens.py and make_quant_goldens.py wrote")
+# The model: a weights file (its metadata names the spec and the weight storage: float, fp16, int8) and
+# the golden scans PyTorch ran through the same weights. The default is DefaultSpec with float weights
+# (make_goldens.py); -DHALLUCINATE_MCU_MODEL=quant_paper_config0_int8 is the paper's trained configuration
+# with int8 weights (make_quant_goldens.py), _fp16 with fp16.
+set(HALLUCINATE_MCU_MODEL "authors_add_g2" CACHE STRING "Golden model name: <dir>/<name>.safetensors and .io.safetensors")
+set(HALLUCINATE_MCU_WEIGHTS "${HALLUCINATE_MCU_GOLDEN_DIR}/${HALLUCINATE_MCU_MODEL}.safetensors")
+set(HALLUCINATE_MCU_SCANS "${HALLUCINATE_MCU_GOLDEN_DIR}/${HALLUCINATE_MCU_MODEL}.io.safetensors")
 if(NOT EXISTS "${HALLUCINATE_EMBED}")
   message(FATAL_ERROR "HALLUCINATE_EMBED must name the build machine's hallucinate-embed")
 endif()
 
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
-add_custom_command(OUTPUT ${_gen}/model_weights.hpp
+add_custom_command(OUTPUT ${_gen}/model_network.hpp
   COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
-  COMMAND ${HALLUCINATE_EMBED} ${HALLUCINATE_MCU_WEIGHTS} ${_gen}/model_weights.hpp --name model_weights
-  DEPENDS ${HALLUCINATE_MCU_WEIGHTS} COMMENT "hallucinate-embed: weights -> flash")
+  COMMAND ${HALLUCINATE_EMBED} ${HALLUCINATE_MCU_WEIGHTS} ${_gen}/model_network.hpp --name model_network --network
+  DEPENDS ${HALLUCINATE_MCU_WEIGHTS} COMMENT "hallucinate-embed --network: weights -> a const Network in flash")
 add_custom_command(OUTPUT ${_gen}/golden_scans.hpp
   COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
   COMMAND ${HALLUCINATE_EMBED} ${HALLUCINATE_MCU_SCANS} ${_gen}/golden_scans.hpp --name golden_scans
   DEPENDS ${HALLUCINATE_MCU_SCANS} COMMENT "hallucinate-embed: golden scans -> flash")
 
 set(_cpu -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-d16)
-add_executable(hallucinate_m7 main.cpp startup.cpp no_heap.cpp ${_gen}/model_weights.hpp ${_gen}/golden_scans.hpp)
+add_executable(hallucinate_m7 main.cpp startup.cpp no_heap.cpp ${_gen}/model_network.hpp ${_gen}/golden_scans.hpp)
 set_target_properties(hallucinate_m7 PROPERTIES SUFFIX .elf CXX_STANDARD 17 CXX_EXTENSIONS OFF)
 target_include_directories(hallucinate_m7 PRIVATE ${_gen} ${CMAKE_CURRENT_SOURCE_DIR}/../../include)
-target_compile_definitions(hallucinate_m7 PRIVATE HALLUCINATE_MCU_SPEC=${HALLUCINATE_MCU_SPEC})
 target_compile_options(hallucinate_m7 PRIVATE ${_cpu} -O2 -fno-exceptions -fno-rtti -fno-threadsafe-statics
                        -ffunction-sections -fdata-sections -Wall -Wextra -Wpedantic)
 # No libnosys: nothing provides _sbrk, so anything that pulls in malloc fails to link; the check after

@@ -1,36 +1,36 @@
 // hallucinate on a Cortex-M7 (qemu's mps2-an500), bare metal: no heap, no exceptions, no RTTI. The
-// weights and PyTorch's golden scans are compiled into flash by hallucinate-embed; the network and its
-// workspace live in static RAM. Every golden scan is inferred once and checked against PyTorch's output;
+// network (hallucinate-embed --network: a const Network made at compile time, its weights in flash, no
+// loader) and PyTorch's golden scans (hallucinate-embed: the bytes of the golden file) are in flash;
+// the workspace is static RAM. Every golden scan is inferred once and checked against PyTorch's output;
 // the result goes out over semihosting and the exit code says whether it passed.
 #include <cstddef>
 #include <new>
 
-#include <hallucinate/io/load.hpp>
+#include <type_traits>
+
 #include <hallucinate/io/safetensors.hpp>
 #include <hallucinate/network.hpp>
 
-#include "golden_scans.hpp"   // hallucinate-embed: python/make_goldens.py's inputs and PyTorch's outputs
-#include "model_weights.hpp"  // hallucinate-embed: the weights file (examples/mcu/CMakeLists.txt)
+#include "golden_scans.hpp"   // the golden file's inputs and PyTorch's outputs (CMakeLists.txt)
+#include "model_network.hpp"  // model_network and model_network_spec, from the weights file
 #include "semihosting.hpp"
 
 namespace {
 
-// The model: its layer table, head and weight storage. HALLUCINATE_MCU_SPEC (CMakeLists.txt) names it.
-using Spec = HALLUCINATE_MCU_SPEC;
-using Net = hallucinate::Network<Spec>;
+// The model's type (layer table, head, weight storage) is the one its weights file names.
+using Net = std::remove_const_t<decltype(model_network)>;
 using T = Net::scalar;
 
-// The x86 parity tests' bound (tests/core/parity_test.cpp), for the same reason: float32 arithmetic
-// with fused multiply-adds, outputs in [0, 1], against PyTorch's float32. Quantised storage is
-// checked against its own dequantised PyTorch model elsewhere; here it gets HALLUCINATE_MCU_TOLERANCE.
+// The parity tests' bound (tests/core/parity_test.cpp, quant_parity_test.cpp), for the same reason:
+// float32 arithmetic with fused multiply-adds, outputs in [0, 1], against PyTorch's float32 run (float
+// weights) or its float64 run of the dequantised model (fp16, int8: the stored numbers are exact in float).
 #ifndef HALLUCINATE_MCU_TOLERANCE
 #define HALLUCINATE_MCU_TOLERANCE 1e-5
 #endif
 constexpr double tolerance = HALLUCINATE_MCU_TOLERANCE;
 
-// Placement-constructed at run time so that they are .bss (zeroed by startup), not an initialised
-// copy in flash of a mostly-zero object.
-alignas(Net) unsigned char network_memory[sizeof(Net)];
+// Placement-constructed at run time so that it is .bss (zeroed by startup), not an initialised copy
+// in flash of a mostly-zero object.
 alignas(Net::Workspace) unsigned char workspace_memory[sizeof(Net::Workspace)];
 Net::Scan scan_in, scan_out;
 
@@ -111,15 +111,8 @@ int firmware_main() {
     return static_cast<unsigned long long>(static_cast<double>(ticks) * calibration_instructions / calibration_ticks + 0.5);
   };
 
-  Net& net = *new (network_memory) Net;
+  const Net& net = model_network;
   Net::Workspace& ws = *new (workspace_memory) Net::Workspace;
-  t0 = timer.now();
-  const hallucinate::Status loaded = hallucinate::io::load_safetensors(model_weights, model_weights_size, net);
-  const unsigned load_ticks = t0 - timer.now();
-  if (!loaded) {
-    Line() << "hallucinate-m7: the weights do not load: " << loaded.message();
-    return 1;
-  }
 
   hallucinate::io::SafetensorsView golden;
   hallucinate::io::TensorInfo inputs, outputs;
@@ -147,13 +140,13 @@ int firmware_main() {
       worst = a > worst || a != a ? a : worst;  // a NaN output is the worst error
     }
   }
-  const bool pass = scans >= 20 && worst <= tolerance;
+  const bool pass = net.loaded() && scans >= 20 && worst <= tolerance;
 
   Line() << "hallucinate-m7: " << static_cast<unsigned long long>(scans) << " golden scans of "
          << static_cast<unsigned long long>(Net::beams) << " beams, max |error| " << nano(worst)
          << "e-9 (tolerance " << nano(tolerance) << "e-9): " << (pass ? "pass" : "FAIL");
   Line() << "hallucinate-m7: instructions per inference " << instructions(fastest) << " .. " << instructions(slowest)
-         << ", load " << instructions(load_ticks) << " (timer0 ticks x " << static_cast<unsigned long long>(calibration_instructions)
+         << " (timer0 ticks x " << static_cast<unsigned long long>(calibration_instructions)
          << " / " << static_cast<unsigned long long>(calibration_ticks) << ", valid under -icount shift=0)";
   Line() << "hallucinate-m7: network " << static_cast<unsigned long long>(sizeof(Net)) << " B, workspace "
          << static_cast<unsigned long long>(sizeof(Net::Workspace)) << " B, stack used " << stack_used() << " B";

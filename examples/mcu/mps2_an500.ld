@@ -6,7 +6,7 @@ MEMORY
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
 ENTRY(reset_handler)
-STACK_SIZE = 32K;
+STACK_SIZE = 16K;
 
 SECTIONS
 {
