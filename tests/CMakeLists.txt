@@ -22,12 +22,21 @@ add_custom_target(hallucinate_goldens ALL DEPENDS ${HALLUCINATE_GOLDEN_DIR}/stam
 add_library(hallucinate_test_main OBJECT core/main.cpp)
 target_link_libraries(hallucinate_test_main PUBLIC doctest::doctest)
 
+# The run-time instruction-set dispatch (layers/isa.hpp) compiles the layers once per x86 instruction
+# set: about three times the compile time of a test that runs networks (ring_test: 160 s against
+# 49 s on the loaded machine). The tests run the flags' own path (HALLUCINATE_NO_DISPATCH), but for
+# these, which run every path this CPU has.
+set(HALLUCINATE_DISPATCH_TESTS parity_test)
+
 # hallucinate_test(name sources...): one doctest executable, one ctest entry.
 function(hallucinate_test name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:hallucinate_test_main>)
   target_link_libraries(${name} PRIVATE hallucinate::hallucinate hallucinate_warnings doctest::doctest)
   target_compile_definitions(${name} PRIVATE HALLUCINATE_GOLDEN_DIR="${HALLUCINATE_GOLDEN_DIR}"
                                              HALLUCINATE_SHARED_DIR="${HALLUCINATE_SHARED_DIR}")
+  if(NOT name IN_LIST HALLUCINATE_DISPATCH_TESTS)
+    target_compile_definitions(${name} PRIVATE HALLUCINATE_NO_DISPATCH)
+  endif()
   add_dependencies(${name} hallucinate_goldens)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <ratio>
 #include <string>
@@ -133,6 +134,30 @@ TEST_CASE("a gamma or skip mode other than the golden's gives a different output
   CHECK(wrong_gamma.fast > 1e-2);
   const Errors wrong_skip = compare_with_pytorch<AuthorsSpec<Skip::none, two>>("authors_add_g2_nometa");
   CHECK(wrong_skip.fast > 1e-2);
+}
+
+TEST_CASE("two parts of infer_part give infer's output bit for bit on every instruction set") {
+  using S = AuthorsSpec<>;
+  using Net = Network<S>;
+  auto net = std::make_unique<Net>();
+  auto ws = std::make_unique<Net::Workspace>();
+  auto split = std::make_unique<SplitWorkspace<S, 2>>();
+  REQUIRE(io::load_safetensors_file(test::golden("authors_add_g2.safetensors").c_str(), *net).ok());
+  const test::GoldenIO golden = test::load_io("authors_add_g2");
+  for (simd::Isa isa : simd::all_isas) {
+    if (!net->use_isa(isa)) continue;
+    int differing = 0;
+    for (int r = 0; r < golden.inputs.rows; ++r) {
+      Net::Scan in{}, whole{}, parts{};
+      for (int t = 0; t < S::beams; ++t) in[static_cast<std::size_t>(t)] = static_cast<float>(golden.inputs.row(r)[t]);
+      net->infer(in, whole, *ws);
+      infer_part<0, 2>(*net, in.data(), 1.0f, parts.data(), 1.0f, *split);
+      infer_part<1, 2>(*net, in.data(), 1.0f, parts.data(), 1.0f, *split);
+      differing += std::memcmp(whole.data(), parts.data(), sizeof whole) != 0;
+    }
+    MESSAGE(std::string(simd::isa_name(isa)) << ": " << differing << " scans differ");
+    CHECK(differing == 0);
+  }
 }
 
 #if HALLUCINATE_DISPATCH
