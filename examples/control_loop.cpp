@@ -188,9 +188,11 @@ int main(int argc, char** argv) {
               hit ? "TOUCHED the table" : stopped ? "stopped before the table" : "still driving", raw_ahead);
   std::printf("latency per cycle (hallucinate + fuse + remember + decide): min %.1f us, median %.1f us, max %.1f us\n",
               latency_us.front(), latency_us[latency_us.size() / 2], latency_us.back());
-  // The kernels' speed follows the compiler flags (layers/simd.hpp): say which, so the figure is read
-  // right (a plain Release build is 128-bit SSE2 on x86-64; -march=native may be several times faster).
-#if HALLUCINATE_SIMD
+  // Say which kernels ran, so the figure is read right: on x86 without -march, the widest instruction
+  // set the CPU has, chosen at run time (layers/isa.hpp); else what the flags give (layers/simd.hpp).
+#if HALLUCINATE_DISPATCH
+  std::printf("kernels: %s (chosen at run time)\n", hallucinate::simd::isa_name(net.isa()));
+#elif HALLUCINATE_SIMD
   std::printf("kernels: %d-bit vectors (as compiled)\n", hallucinate::simd::bytes * 8);
 #else
   std::printf("kernels: plain loops (no vector extensions)\n");
