@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 
 set(HALLUCINATE_BENCH_FLAGS -O3 -march=native)
 find_package(Threads REQUIRED)
-add_executable(hallucinate_bench core_bench.cpp ring_bench.cpp)
+add_executable(hallucinate_bench core_bench.cpp ring_bench.cpp storage_bench.cpp)
 target_link_libraries(hallucinate_bench PRIVATE hallucinate::hallucinate benchmark::benchmark Threads::Threads)
 target_compile_options(hallucinate_bench PRIVATE ${HALLUCINATE_BENCH_FLAGS})
 target_compile_definitions(hallucinate_bench PRIVATE HALLUCINATE_GOLDEN_DIR="${CMAKE_BINARY_DIR}/golden")
