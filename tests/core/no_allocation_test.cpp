@@ -48,6 +48,30 @@ TEST_CASE("no heap allocation inside infer and hallucinate, on std::array and Ei
   for (std::size_t i = 0; i < out.size(); ++i) CHECK(eout[static_cast<Eigen::Index>(i)] == out[i]);  // same scan
 }
 
+namespace {
+template <class S>
+long allocations_in_infer(const char* golden) {
+  using Net = Network<S>;
+  auto net = std::make_unique<Net>();
+  auto ws = std::make_unique<typename Net::Workspace>();
+  REQUIRE(io::load_safetensors_file(test::golden(golden).c_str(), *net).ok());
+  typename Net::Scan in{}, out{};
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = 0.01f * static_cast<float>(i);
+  static_assert(noexcept(net->infer(in, out, *ws)), "infer must be noexcept");
+  const long before = allocations.load();
+  for (int repeat = 0; repeat < 3; ++repeat) {
+    net->infer(in, out, *ws);
+    net->hallucinate(in, out, *ws);
+  }
+  return allocations.load() - before;
+}
+}  // namespace
+
+TEST_CASE("no heap allocation inside infer and hallucinate with fp16 and int8 weights") {
+  CHECK(allocations_in_infer<DefaultSpec::with_weight_storage<Fp16>>("quant_paper_config0_fp16.safetensors") == 0);
+  CHECK(allocations_in_infer<DefaultSpec::with_weight_storage<Int8>>("quant_paper_config0_int8.safetensors") == 0);
+}
+
 TEST_CASE("infer and hallucinate are noexcept") {
   using Net = Network<DefaultSpec>;
   Net::Scan a{}, b{};

@@ -1,5 +1,5 @@
 // Runs one inference on one kind of input, inside run_once(), for callgrind to count instructions.
-// HEAD: point (the paper's, infer), or laplace / mixture, whose run_once also decodes the belief and
+// HEAD: point (the paper's, infer; fp16 and int8: the same network with those weights), or laplace / mixture, whose run_once also decodes the belief and
 // takes a quantile, probability_within and the spread: the head.hpp functions a caller runs. For
 // those, run_once_head also runs the head alone on last-layer values of the same kind (wider than a
 // network gives: up to +-100, infinities, NaN), since the network maps most inputs to similar ones.
@@ -35,6 +35,8 @@ inline void calls(const Net& net, const typename Net::Scan& in, typename Net::Sc
 using PointNet = hl::Network<hl::DefaultSpec>;
 using LaplaceNet = hl::Network<hl::LaplaceSpec>;
 using MixtureNet = hl::Network<hl::MixtureSpec>;
+using Fp16Net = hl::Network<hl::DefaultSpec::with_weight_storage<hl::Fp16>>;
+using Int8Net = hl::Network<hl::DefaultSpec::with_weight_storage<hl::Int8>>;
 #define HALLUCINATE_RUN_ONCE(Net)                                                                                   \
   __attribute__((noinline)) void run_once(const Net& net, const Net::Scan& in, Net::Scan& out, Net::Scan& spread, \
                                           Net::Workspace& ws, Net::Belief& belief) {                                \
@@ -43,6 +45,8 @@ using MixtureNet = hl::Network<hl::MixtureSpec>;
 HALLUCINATE_RUN_ONCE(PointNet)
 HALLUCINATE_RUN_ONCE(LaplaceNet)
 HALLUCINATE_RUN_ONCE(MixtureNet)
+HALLUCINATE_RUN_ONCE(Fp16Net)
+HALLUCINATE_RUN_ONCE(Int8Net)
 
 template <class Net>
 inline void head_calls(const float* raw, typename Net::Belief& belief, float* out) {
@@ -97,13 +101,15 @@ int run(const char* weights, const char* kind) {
 
 int main(int argc, char** argv) {
   if (argc != 3 && argc != 4) {
-    std::fprintf(stderr, "usage: instruction_count WEIGHTS KIND [point|laplace|mixture]\n");
+    std::fprintf(stderr, "usage: instruction_count WEIGHTS KIND [point|laplace|mixture|fp16|int8]\n");
     return 2;
   }
   const char* head = argc == 4 ? argv[3] : "point";
   if (!std::strcmp(head, "point")) return run<hl::DefaultSpec>(argv[1], argv[2]);
   if (!std::strcmp(head, "laplace")) return run<hl::LaplaceSpec>(argv[1], argv[2]);
   if (!std::strcmp(head, "mixture")) return run<hl::MixtureSpec>(argv[1], argv[2]);
+  if (!std::strcmp(head, "fp16")) return run<hl::DefaultSpec::with_weight_storage<hl::Fp16>>(argv[1], argv[2]);
+  if (!std::strcmp(head, "int8")) return run<hl::DefaultSpec::with_weight_storage<hl::Int8>>(argv[1], argv[2]);
   std::fprintf(stderr, "instruction_count: unknown head '%s'\n", head);
   return 2;
 }

@@ -18,3 +18,10 @@ foreach(_hl_head laplace mixture)
             ${HALLUCINATE_GOLDEN_DIR}/${_hl_head_weights}.safetensors ${CMAKE_CURRENT_BINARY_DIR}/callgrind-${_hl_head}
             ${_hl_head})
 endforeach()
+# fp16 and int8 weights (layers/weight_storage.hpp): their loads and epilogue, on the paper's configuration.
+foreach(_hl_storage fp16 int8)
+  add_test(NAME ${_hl_storage}_instruction_count_is_data_independent
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/timing/instruction_count.sh $<TARGET_FILE:instruction_count>
+            ${HALLUCINATE_GOLDEN_DIR}/quant_paper_config0_${_hl_storage}.safetensors
+            ${CMAKE_CURRENT_BINARY_DIR}/callgrind-${_hl_storage} ${_hl_storage})
+endforeach()
