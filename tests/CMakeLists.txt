@@ -26,7 +26,7 @@ target_link_libraries(hallucinate_test_main PUBLIC doctest::doctest)
 # set: about three times the compile time of a test that runs networks (ring_test: 160 s against
 # 49 s on the loaded machine). The tests run the flags' own path (HALLUCINATE_NO_DISPATCH), but for
 # these, which run every path this CPU has.
-set(HALLUCINATE_DISPATCH_TESTS parity_test)
+set(HALLUCINATE_DISPATCH_TESTS parity_test quant_parity_test)
 
 # hallucinate_test(name sources...): one doctest executable, one ctest entry.
 function(hallucinate_test name)
@@ -76,13 +76,9 @@ endif()
 # Their outputs in range for any last-layer values, risk levels and input bits.
 hallucinate_test(head_range_test core/head_range_test.cpp)
 hallucinate_test(loader_test core/loader_test.cpp)
-# fp16 and int8 weights against PyTorch's dequantised model (python/make_quant_goldens.py), on the
-# vector kernels, the widest this machine has, and the plain reference kernel alone.
+# fp16 and int8 weights against PyTorch's dequantised model (python/make_quant_goldens.py), on every
+# dispatched instruction set this CPU has, and on the plain reference kernel alone.
 hallucinate_test(quant_parity_test core/quant_parity_test.cpp)
-if(HALLUCINATE_HAS_MARCH_NATIVE)
-  hallucinate_test(quant_parity_test_native core/quant_parity_test.cpp)
-  target_compile_options(quant_parity_test_native PRIVATE -march=native)
-endif()
 hallucinate_test(quant_parity_test_plain core/quant_parity_test.cpp)
 target_compile_definitions(quant_parity_test_plain PRIVATE HALLUCINATE_NO_SIMD)
 # The crc32 integrity checksum: zlib's CRC, the writers' files verify, flips are caught.

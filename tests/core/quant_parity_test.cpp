@@ -23,8 +23,9 @@ namespace {
 constexpr double tolerance = 1e-5;
 
 template <class S>
-std::unique_ptr<Network<S>> load_net(const std::string& config) {
+std::unique_ptr<Network<S>> load_net(const std::string& config, simd::Isa isa) {
   auto net = std::make_unique<Network<S>>();
+  REQUIRE(net->use_isa(isa));
   const Status s = io::load_safetensors_file(test::golden(config + ".safetensors").c_str(), *net);
   REQUIRE_MESSAGE(s.ok(), s.message());
   return net;
@@ -49,9 +50,9 @@ struct PointErrors {
 
 // A point head: infer's output, and the plain double reference's (tests/support), per beam.
 template <class S>
-PointErrors point_parity(const std::string& config, const std::string& golden_of = "") {
+PointErrors point_parity(const std::string& config, simd::Isa isa, const std::string& golden_of = "") {
   using Net = Network<S>;
-  auto net = load_net<S>(config);
+  auto net = load_net<S>(config, isa);
   auto ws = std::make_unique<typename Net::Workspace>();
   auto split = std::make_unique<SplitWorkspace<S, 2>>();
   const auto bytes = test::read_file(test::golden(config + ".safetensors"));
@@ -81,10 +82,10 @@ PointErrors point_parity(const std::string& config, const std::string& golden_of
 // max(1, |value|): the shipped model's scale channels reach about 50, where float32's own rounding is
 // above 1e-5 absolute (PyTorch's float32 run of the float model is 1.4e-5 from its float64 run there).
 template <class S>
-double belief_parity(const std::string& config) {
+double belief_parity(const std::string& config, simd::Isa isa) {
   using Net = Network<S>;
   constexpr int K = S::head::components;
-  auto net = load_net<S>(config);
+  auto net = load_net<S>(config, isa);
   auto ws = std::make_unique<typename Net::Workspace>();
   auto belief = std::make_unique<typename Net::Belief>();
   const auto bytes = test::read_file(test::golden(config + ".io.safetensors"));
@@ -115,31 +116,39 @@ double belief_parity(const std::string& config) {
 
 }  // namespace
 
+// Every instruction set this CPU has (layers/isa.hpp), as parity_test.
 TEST_CASE("the paper's configuration with fp16 and int8 weights matches PyTorch's dequantised model within 1e-5") {
-  const PointErrors half = point_parity<DefaultSpec::with_weight_storage<Fp16>>("quant_paper_config0_fp16");
-  const PointErrors int8 = point_parity<DefaultSpec::with_weight_storage<Int8>>("quant_paper_config0_int8");
-  MESSAGE("fp16: " << half.fast << " (reference " << half.reference << "); int8: " << int8.fast << " (reference "
-                   << int8.reference << ")");
+ for (simd::Isa isa : simd::all_isas) {
+  if (!simd::cpu_has(isa)) continue;
+  const PointErrors half = point_parity<DefaultSpec::with_weight_storage<Fp16>>("quant_paper_config0_fp16", isa);
+  const PointErrors int8 = point_parity<DefaultSpec::with_weight_storage<Int8>>("quant_paper_config0_int8", isa);
+  MESSAGE(std::string(simd::isa_name(isa)) << ": fp16: " << half.fast << " (reference " << half.reference << "); int8: "
+                              << int8.fast << " (reference " << int8.reference << ")");
   for (const PointErrors& e : {half, int8}) {
     CHECK(e.fast <= tolerance);
     CHECK(e.reference <= tolerance);
     CHECK(e.split_differs == 0);  // infer_part gives infer's bits for every storage
   }
+ }
 }
 
 TEST_CASE("the goldens tell the storages apart: the float model misses the int8 golden, the int8 model the fp16 one") {
-  const PointErrors float_on_int8 = point_parity<DefaultSpec>("paper_config0_float", "quant_paper_config0_int8");
-  const PointErrors int8_on_fp16 =
-      point_parity<DefaultSpec::with_weight_storage<Int8>>("quant_paper_config0_int8", "quant_paper_config0_fp16");
+  const simd::Isa isa = simd::chosen_isa();
+  const PointErrors float_on_int8 = point_parity<DefaultSpec>("paper_config0_float", isa, "quant_paper_config0_int8");
+  const PointErrors int8_on_fp16 = point_parity<DefaultSpec::with_weight_storage<Int8>>(
+      "quant_paper_config0_int8", isa, "quant_paper_config0_fp16");
   MESSAGE("float on the int8 golden: " << float_on_int8.fast << "; int8 on the fp16 golden: " << int8_on_fp16.fast);
   CHECK(float_on_int8.fast > 100 * tolerance);
   CHECK(int8_on_fp16.fast > 100 * tolerance);
 }
 
 TEST_CASE("the shipped model with fp16 and int8 weights gives PyTorch's belief within 1e-5 (relative above 1)") {
-  const double half = belief_parity<DeepMixtureSpec::with_weight_storage<Fp16>>("quant_default_fp16");
-  const double int8 = belief_parity<DeepMixtureSpec::with_weight_storage<Int8>>("quant_default_int8");
-  MESSAGE("fp16: " << half << "; int8: " << int8);
-  CHECK(half <= tolerance);
-  CHECK(int8 <= tolerance);
+  for (simd::Isa isa : simd::all_isas) {
+    if (!simd::cpu_has(isa)) continue;
+    const double half = belief_parity<DeepMixtureSpec::with_weight_storage<Fp16>>("quant_default_fp16", isa);
+    const double int8 = belief_parity<DeepMixtureSpec::with_weight_storage<Int8>>("quant_default_int8", isa);
+    MESSAGE(std::string(simd::isa_name(isa)) << ": fp16: " << half << "; int8: " << int8);
+    CHECK(half <= tolerance);
+    CHECK(int8 <= tolerance);
+  }
 }
