@@ -167,7 +167,7 @@ class Network {
   }
 
   template <int l, class Wd>
-  void run_layer(Workspace& ws) const noexcept {
+  HALLUCINATE_DISPATCH_INLINE void run_layer(Workspace& ws) const noexcept {
     const auto& layer = std::get<l>(layers_);
     const scalar* x = std::get<l>(ws.activations_).row(0);
     constexpr LayerDescription d = S::layer(l);

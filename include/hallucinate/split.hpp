@@ -141,7 +141,7 @@ struct SplitWorkspace {
 namespace detail {
 
 template <class S, int Part, int Parts, int l, class Wd>
-void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) noexcept {
+HALLUCINATE_DISPATCH_INLINE void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) noexcept {
   using PL = part_layer<S, Part, Parts, l>;
   const auto& whole = net.template layer<l>();
   const PL layer{whole.weight, whole.bias};

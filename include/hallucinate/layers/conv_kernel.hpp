@@ -267,7 +267,8 @@ inline void run_phase_plain(const L& layer, const T* x, T* y, const T* add) noex
 }
 
 template <class Wd, class L, bool Relu, bool Skip, class T, int... P>
-inline void run_phases(const L& layer, const T* x, T* y, const T* add, std::integer_sequence<int, P...>) noexcept {
+HALLUCINATE_DISPATCH_INLINE void run_phases(const L& layer, const T* x, T* y, const T* add,
+                                            std::integer_sequence<int, P...>) noexcept {
 #if HALLUCINATE_SIMD
   constexpr int W = simd::lanes<T, Wd>;
   if constexpr (L::out_channels % W == 0) {
@@ -285,7 +286,7 @@ inline void run_phases(const L& layer, const T* x, T* y, const T* add, std::inte
 
 // y = [relu](layer(x)) [+ add]; x, y, add point at row 0 of position-major buffers.
 template <bool Relu, bool Skip, class Wd = simd::native_width, class L, class T>
-inline void convolve(const L& layer, const T* x, T* y, const T* add) noexcept {
+HALLUCINATE_DISPATCH_INLINE void convolve(const L& layer, const T* x, T* y, const T* add) noexcept {
   kernel::run_phases<Wd, L, Relu, Skip>(layer, x, y, add, std::make_integer_sequence<int, L::phase_count>{});
 }
 

@@ -23,8 +23,12 @@
 // function for their instruction set, yet GCC warns, at the end of the unit, that their calling
 // convention differs without AVX. No such call exists: -Wpsabi is off from here to the unit's end.
 #pragma GCC diagnostic ignored "-Wpsabi"
+// The calls between a dispatched function and the kernels: always inlined, for Clang, whose
+// flatten stops at functions that are merely inline (they would be compiled for the flags' width).
+#define HALLUCINATE_DISPATCH_INLINE HALLUCINATE_INLINE
 #else
 #define HALLUCINATE_DISPATCH 0
+#define HALLUCINATE_DISPATCH_INLINE inline
 #endif
 
 namespace hallucinate::simd {
