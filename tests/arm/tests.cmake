@@ -15,9 +15,10 @@ endif()
 # qemu-aarch64: parity against the PyTorch goldens, the heads, the loader, hostile input, no allocation,
 # the scan front end. Not the tools, benchmarks, training, Python or ROS, and not the longest tests
 # under emulation, whose code is not architecture-specific beyond what these run (truncation_test,
-# ring_test, parity_test_reuse_kernel, head_range_test, scan_seam_test: 430 s of qemu between them).
+# ring_test, parity_test_reuse_kernel, head_range_test, scan_seam_test, scan_real_logs_test: 520 s of
+# qemu between them).
 set(_hl_arm_tests parity_test loader_test no_allocation_test known_gaps_test scan_sanitise_test
-    scan_hallucinator_test scan_ring_test scan_real_logs_test)
+    scan_hallucinator_test scan_ring_test)
 # Two cases fail on aarch64 and are left out until fixed (docs/embedded.md, "Known differences"):
 # the narrow network's scalar path (GCC contracts a*b+c into fmla differently at two inlined calls of
 # infer, so sanitised and raw hostile input differ by one ulp) and the Laplace head at gamma 1/2
