@@ -140,8 +140,13 @@ struct SplitWorkspace {
 
 namespace detail {
 
+// Not declared inline without the dispatch: the keyword moved GCC's inlining and with it where it
+// contracts multiply-adds, and a half then differed from infer by an ulp (-march=native, aarch64).
 template <class S, int Part, int Parts, int l, class Wd>
-HALLUCINATE_DISPATCH_INLINE void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) noexcept {
+#if HALLUCINATE_DISPATCH
+HALLUCINATE_DISPATCH_INLINE
+#endif
+void run_part_layer(const Network<S>& net, PartWorkspace<S, Part, Parts>& ws) noexcept {
   using PL = part_layer<S, Part, Parts, l>;
   const auto& whole = net.template layer<l>();
   const PL layer{whole.weight, whole.bias};
