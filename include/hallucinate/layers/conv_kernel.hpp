@@ -83,7 +83,7 @@ HALLUCINATE_INLINE simd::vec<T, Wd> load_weights(const Fp16Weights<T, N>& w, lon
   H h;
   std::memcpy(&h, w.bits.data() + at, sizeof h);
   return half_bits_to_float<U, simd::vec<T, Wd>>(__builtin_convertvector(h, U),
-                                             [](U m) { return __builtin_convertvector(m, simd::vec<T, Wd>); });
+                                             [](const U& m) { return __builtin_convertvector(m, simd::vec<T, Wd>); });
 }
 template <class Wd, class T, std::size_t N, int Out>
 HALLUCINATE_INLINE simd::vec<T, Wd> load_weights(const Int8Weights<T, N, Out>& w, long at) noexcept {

@@ -87,7 +87,7 @@ inline constexpr bool has_channel_scale<Int8Weights<T, N, Out>> = true;
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 template <class U, class F, class ToFloat>
-HALLUCINATE_WEIGHT_INLINE F half_bits_to_float(U u, ToFloat to_float) noexcept {
+HALLUCINATE_WEIGHT_INLINE F half_bits_to_float(const U& u, ToFloat to_float) noexcept {
   const U sign = (u & 0x8000u) << 16;
   const U normal = ((u & 0x7fffu) << 13) + (112u << 23);  // exponent rebiased 15 -> 127
   const F tiny = to_float(u & 0x3ffu) * 0x1p-24f;         // a subnormal half: m * 2^-24
