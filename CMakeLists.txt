@@ -13,6 +13,13 @@ option(HALLUCINATE_BUILD_TOOLS "Build the tools (simulator, CLI, converters)" ${
 option(HALLUCINATE_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 # The Python module (tools/python/): built when pybind11 is found (Debian: pybind11-dev python3-pybind11).
 option(HALLUCINATE_BUILD_PYTHON "Build the Python module hallucinate" ${_hl_top})
+# The tools' (and the Python module's) networks with the run-time x86 instruction-set dispatch
+# (layers/isa.hpp). Off by default: it compiles every network once per instruction set (about 3.7x
+# the compile time of a unit that runs networks, e.g. tools/cli/models_heads.cpp 39 s against 11 s),
+# and the tests compare the tools' output bit for bit with their own, which run the flags' path.
+# The library itself dispatches in any build whose flags lack AVX2 and FMA; the tools then run the
+# flags' own width, so build them with -march=native (or this ON) for full speed.
+option(HALLUCINATE_TOOLS_DISPATCH "Compile the tools' networks for every x86 instruction set" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(GNUInstallDirs)

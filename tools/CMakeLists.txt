@@ -1,4 +1,7 @@
 # Programs around the library. Each subfolder is one program or one family of programs.
+if(NOT HALLUCINATE_TOOLS_DISPATCH)
+  add_compile_definitions(HALLUCINATE_NO_DISPATCH)  # the flags' own width (CMakeLists.txt says why)
+endif()
 file(GLOB _hl_tool_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_d ${_hl_tool_dirs})
   if(IS_DIRECTORY ${_d} AND EXISTS ${_d}/CMakeLists.txt)
