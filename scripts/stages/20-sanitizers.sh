@@ -25,6 +25,10 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-po
 # under ASan; a racy count in the threaded tests can only be off by some hits, not turn a run line
 # into a missed one.
 flags="$flags --coverage -fprofile-update=single"
+# The flags' own (SSE2) path only, as every test but the parity tests runs anyway: the run-time
+# dispatch would compile parity_test and quant_parity_test three times over under ASan; their AVX2
+# and AVX-512 paths run, unsanitised, in the main suite.
+flags="$flags -DHALLUCINATE_NO_DISPATCH"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$flags" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined --coverage" -DHALLUCINATE_BUILD_BENCHMARKS=OFF \
       -DHALLUCINATE_BUILD_TOOLS="${HALLUCINATE_ASAN_TOOLS:-OFF}" -DHALLUCINATE_BUILD_EXAMPLES="${HALLUCINATE_ASAN_TOOLS:-OFF}" \

@@ -5,6 +5,9 @@ if(TARGET hallucinate_python AND TARGET hallucinate_cli)
   # test_lasers.py's reference: several lasers through scan::Hallucinator itself, not cli::Model.
   add_executable(python_multi_laser_reference ${CMAKE_CURRENT_LIST_DIR}/multi_laser_reference.cpp)
   target_link_libraries(python_multi_laser_reference PRIVATE hallucinate::hallucinate hallucinate_warnings)
+  if(NOT HALLUCINATE_TOOLS_DISPATCH)  # the module's width, so the two can agree bit for bit
+    target_compile_definitions(python_multi_laser_reference PRIVATE HALLUCINATE_NO_DISPATCH)
+  endif()
   set(_hl_py_env
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_LIST_DIR}:${PROJECT_SOURCE_DIR}/python"
     "HALLUCINATE_GOLDEN_DIR=${HALLUCINATE_GOLDEN_DIR}"
