@@ -90,17 +90,19 @@ inline bool valid(const sim::Scene& s, bool blocked, const sim::TruthSpec& truth
 }  // namespace detail
 
 // Draws, scans and validates `count` cases of one family in one style. Deterministic in `seed`.
+// `seen` is the style of the not-held-out cases: Styles::varied only for training scenes
+// (--scenarios-only --train-styles varied), never for the benchmark's own.
 inline void draw_cases(const sim::ScenarioFamily& family, bool held_out, int count, std::uint64_t seed,
-                       std::vector<Case>& out, Rejections& why) {
+                       std::vector<Case>& out, Rejections& why, sim::Styles seen = sim::Styles::seen) {
   const sim::TruthSpec truth;
-  const std::string stream = std::string(family.name) + (held_out ? "/held_out" : "/seen");
+  const std::string stream = std::string(family.name) + (held_out ? "/held_out" : seen == sim::Styles::varied ? "/varied" : "/seen");
   for (int k = 0; k < count; ++k) {
     std::uint64_t s = sim::scene_seed(seed, stream, static_cast<std::uint64_t>(k));
     for (int attempt = 0;; ++attempt) {
       if (attempt > 500) throw std::runtime_error(std::string("navbench: no valid scenario of ") + family.name + " in 500 draws");
       if (attempt > 0) s = sim::mix64(s + 0x9E3779B97F4A7C15ULL);
       sim::Rng rng(s);
-      auto scene = family.make(rng, held_out ? sim::Styles::held_out : sim::Styles::seen);
+      auto scene = family.make(rng, held_out ? sim::Styles::held_out : seen);
       if (!scene) {
         ++why.no_fit;
         continue;
@@ -134,10 +136,11 @@ inline void draw_cases(const sim::ScenarioFamily& family, bool held_out, int cou
   }
 }
 
-inline std::vector<Case> make_cases(const CaseCounts& counts, std::uint64_t seed, Rejections& why) {
+inline std::vector<Case> make_cases(const CaseCounts& counts, std::uint64_t seed, Rejections& why,
+                                    sim::Styles seen = sim::Styles::seen) {
   std::vector<Case> cases;
   for (const sim::ScenarioFamily& f : sim::scenario_families()) {
-    draw_cases(f, false, f.blocked ? counts.blocked : counts.free, seed, cases, why);
+    draw_cases(f, false, f.blocked ? counts.blocked : counts.free, seed, cases, why, seen);
     if (f.has_held_out) draw_cases(f, true, f.blocked ? counts.held_out_blocked : counts.held_out_free, seed, cases, why);
   }
   return cases;

@@ -28,7 +28,8 @@ namespace {
 const char* usage =
     "usage: hallucinate-navbench [--weights FILE [--name NAME] [--risk A,B,...]]... [--no-default-models] [--seed N]\n"
     "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
-    "                            [--real-logs DIR] [--csv FILE] [--scenarios-only] [--pairs DIR/SPLIT]...\n"
+    "                            [--real-logs DIR] [--csv FILE] [--scenarios-only [--train-styles varied]]\n"
+    "                            [--pairs DIR/SPLIT]...\n"
     "Rows: the raw laser, the ground truth, the shipped model, the point model that shipped before it\n"
     "(weights/point.safetensors) and the paper's configuration (weights/paper_config0.safetensors), then\n"
     "every --weights FILE (named NAME or by the file); a\n"
@@ -41,7 +42,9 @@ const char* usage =
     "--real-logs DIR: every model on the CARMEN logs in DIR (aces, csail, freiburg-101, orebro .log.gz):\n"
     "how many of the laser's beams the output pulls in, by range (no ground truth there).\n"
     "--csv FILE: the summary figures, one line per row, scan geometry and style (for tradeoff.py).\n"
-    "--scenarios-only: write --scenarios DIR and stop (training data for tools/train/train_mixture.sh).\n"
+    "--scenarios-only: write --scenarios DIR and stop (training data for tools/train/train_mixture.sh);\n"
+    "with --train-styles varied the not-held-out scenarios use the varied tables and chairs (families.hpp)\n"
+    "instead of the seen styles (training scenes only: the benchmark itself never draws them).\n"
     "--pairs DIR/SPLIT: instead of the scenarios, every row's per-beam figures (RMSLE, near miss, near\n"
     "phantom, as above) on the simulator's pairs DIR/SPLIT_x.npy, DIR/SPLIT_y.npy (0.5 degree beams,\n"
     "centred ahead, 30 m), e.g. a building's unseen scans (docs/finetune.md).\n";
@@ -335,6 +338,7 @@ int run(int argc, char** argv) {
   int per_family = 0;
   std::string markdown, scenarios, drawings, logs, csv_file;
   bool scenarios_only = false;
+  sim::Styles train_styles = sim::Styles::seen;
   std::vector<std::string> pair_sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -387,6 +391,10 @@ int run(int argc, char** argv) {
       drawings = value("a folder");
     } else if (a == "--scenarios-only") {
       scenarios_only = true;
+    } else if (a == "--train-styles") {
+      const std::string v = value("seen or varied");
+      if (v != "seen" && v != "varied") throw std::runtime_error("--train-styles '" + v + "' is not seen or varied");
+      train_styles = v == "varied" ? sim::Styles::varied : sim::Styles::seen;
     } else if (a == "--csv") {
       csv_file = value("a file");
     } else if (a == "--real-logs") {
@@ -398,6 +406,8 @@ int run(int argc, char** argv) {
     }
   }
   if (scenarios_only && scenarios.empty()) throw std::runtime_error("--scenarios-only needs --scenarios DIR");
+  if (train_styles != sim::Styles::seen && !scenarios_only)
+    throw std::runtime_error("--train-styles is for training scenes: it needs --scenarios-only");
   std::vector<Row> rows;
   rows.push_back({"raw laser", Row::Kind::laser, nullptr});
   rows.push_back({"ground truth", Row::Kind::truth, nullptr});
@@ -438,7 +448,7 @@ int run(int argc, char** argv) {
   if (per_family > 0) counts = {per_family, per_family, per_family, per_family};
   const auto t0 = std::chrono::steady_clock::now();
   Rejections why;
-  const std::vector<Case> cases = make_cases(counts, seed, why);
+  const std::vector<Case> cases = make_cases(counts, seed, why, train_styles);
   const auto t1 = std::chrono::steady_clock::now();
   if (!scenarios.empty()) write_scenarios(scenarios, cases);
   if (scenarios_only) {

@@ -7,6 +7,8 @@
 # risk level on validation scenes of the benchmark (seed 11, seen styles; tools/train/choose_risk.py)
 # and evaluates it. One thread; a rerun with the same build gives the same file.
 #   usage: tools/train/train_mixture.sh BUILD WORK      (BUILD: a build with the tools; WORK: scratch)
+#   TRAIN_STYLES=varied: the benchmark-like training scenes in the varied style (docs/dataset.md)
+#   instead of the seen styles; TRAIN_STYLES="seen varied": both.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "$1" && pwd)
@@ -15,15 +17,21 @@ mkdir -p "$work"
 py=/usr/bin/python3
 data=$work/dataset
 "$build/tools/sim/hallucinate-sim" generate --recipe "$root/tools/sim/recipes/tables_passages.recipe" --out "$data" --quiet
-"$build/tools/navbench/hallucinate-navbench" --seed 7 --per-family 1500 --scenarios "$work/scenes" --scenarios-only
-$py "$root/tools/train/navbench_windows.py" "$work/scenes" "$work/scene_pairs"
+scene_sets=()
+for styles in ${TRAIN_STYLES:-seen}; do
+  "$build/tools/navbench/hallucinate-navbench" --seed 7 --per-family 1500 --scenarios "$work/scenes_$styles" --scenarios-only \
+    --train-styles "$styles"
+  $py "$root/tools/train/navbench_windows.py" "$work/scenes_$styles" "$work/scene_pairs_$styles"
+  scene_sets+=("$work/scene_pairs_$styles")
+done
 train_splits=(train train_passages train_doorways train_doorway_tables train_doorway_tables_deep)
-$py - "$data" "$work/scene_pairs" "${train_splits[@]}" <<'EOF'
+$py - "$data" "$(IFS=,; echo "${scene_sets[*]}")" "${train_splits[@]}" <<'EOF'
 import sys
 import numpy as np
 d, scenes = sys.argv[1:3]
 for axis in ("x", "y"):
-    parts = [np.load(f"{d}/{split}_{axis}.npy") for split in sys.argv[3:]] + [np.load(f"{scenes}/train_{axis}.npy")]
+    parts = [np.load(f"{d}/{split}_{axis}.npy") for split in sys.argv[3:]]
+    parts += [np.load(f"{s}/train_{axis}.npy") for s in scenes.split(",")]
     np.save(f"{d}/train_all_{axis}.npy", np.concatenate(parts).astype(np.float32))
 EOF
 "$build/tools/train/hallucinate-train" --train-x "$data/train_all_x.npy" --train-y "$data/train_all_y.npy" \

@@ -114,6 +114,13 @@ struct TableSize {
   // laser. A held-out style (docs/navigation.md): no training recipe draws it.
   bool trestle = false;
   double panel_thickness = 0.04, panel_inset = 0.1;  // panel_inset: from the top's end to the panel
+  // The varied style (random_varied_table; training only): more ways to hold a top up. Defaults give
+  // the four-legged table above, part for part.
+  int legs_per_side = 2;          // 3: a middle leg on each long side
+  double leg_inset_y = -1;        // across the width; < 0: leg_inset
+  bool square_legs = false;
+  bool twin_columns = false;      // two columns along the length on feet below eps (long bench tables)
+  bool end_posts = false;         // one post under each end's middle on a foot below eps (T-legs)
 };
 inline TableSize random_table(Rng& r, bool pedestal) {
   TableSize t;
@@ -135,6 +142,41 @@ inline TableSize random_trestle_table(Rng& r) {
   t.panel_inset = r.uniform(0.05, 0.2);
   return t;
 }
+// The varied style: tables of other heights (coffee tables to bar tables) and supports than the
+// seen styles' (six legs, square legs, legs set in, two columns, T-legs), for training on more kinds
+// of "a top above what the laser sees". Never panels across an end (the held-out trestle) nor
+// any of the held-out chair's parts.
+inline TableSize random_varied_table(Rng& r) {
+  TableSize t;
+  const double kind = r.uniform();
+  t.top_height = r.chance(0.25) ? r.uniform(0.40, 0.60) : r.chance(0.2) ? r.uniform(0.85, 1.10) : r.uniform(0.65, 0.80);
+  t.top_thickness = r.uniform(0.02, 0.06);
+  t.column_radius = r.uniform(0.03, 0.10);
+  if (kind < 0.15) {  // one column under a round top
+    t.pedestal = true;
+    t.length = r.uniform(0.5, 1.2);
+    t.width = t.length;
+    return t;
+  }
+  t.length = r.uniform(0.6, 2.4);
+  t.width = r.uniform(0.45, std::min(1.2, t.length));
+  t.leg_radius = r.uniform(0.012, 0.05);
+  t.square_legs = r.chance(0.5);
+  t.leg_inset = r.uniform(0.02, std::min(0.3, 0.25 * t.length));
+  t.leg_inset_y = r.uniform(0.02, std::min(0.25, 0.3 * t.width));
+  if (kind < 0.30) t.twin_columns = true;
+  else if (kind < 0.45) t.end_posts = true;
+  else if (kind < 0.65 && t.length >= 1.4) t.legs_per_side = 3;
+  return t;
+}
+
+// How a table's top is held up, as its variant names start: four_legs, pedestal, trestle (held out),
+// and the varied style's six_legs, twin_columns, t_legs.
+inline std::string table_support_name(const TableSize& t) {
+  return t.pedestal ? "pedestal" : t.trestle ? "trestle" : t.twin_columns ? "twin_columns" : t.end_posts ? "t_legs"
+         : t.legs_per_side == 3 ? "six_legs" : "four_legs";
+}
+
 inline Obb table_obb(Pose2D p, const TableSize& t) { return {{p.x, p.y}, p.yaw, 0.5 * t.length, 0.5 * t.width}; }
 
 inline void add_table(Scene& s, Pose2D p, const TableSize& t, std::string variant) {
@@ -154,8 +196,24 @@ inline void add_table(Scene& s, Pose2D p, const TableSize& t, std::string varian
     add_box(s, p, {0, 0}, px, 0.025, 0.45, 0.55);  // the stretcher, above any laser of 0.1-0.4 m
     return;
   }
-  const double lx = 0.5 * t.length - t.leg_inset, ly = 0.5 * t.width - t.leg_inset;
-  for (Vec2 c : {Vec2{lx, ly}, Vec2{-lx, ly}, Vec2{-lx, -ly}, Vec2{lx, -ly}}) add_post(s, p, c, t.leg_radius, 0, under);
+  const double lx = 0.5 * t.length - t.leg_inset, ly = 0.5 * t.width - (t.leg_inset_y < 0 ? t.leg_inset : t.leg_inset_y);
+  if (t.twin_columns || t.end_posts) {
+    // Two supports on the long axis; their feet (below eps) are seen by neither laser nor truth.
+    const double x = t.end_posts ? lx : 0.3 * t.length;
+    for (double sx : {-1.0, 1.0}) {
+      if (t.end_posts) add_box(s, p, {sx * x, 0}, t.leg_radius, t.leg_radius, 0.04, under);
+      else add_post(s, p, {sx * x, 0}, t.column_radius, 0.04, under);
+      add_box(s, p, {sx * x, 0}, t.end_posts ? 0.03 : 0.15, t.end_posts ? ly : 0.15, 0, 0.03);
+    }
+    return;
+  }
+  auto leg = [&](Vec2 c) {
+    if (t.square_legs) add_box(s, p, c, t.leg_radius, t.leg_radius, 0, under);
+    else add_post(s, p, c, t.leg_radius, 0, under);
+  };
+  for (Vec2 c : {Vec2{lx, ly}, Vec2{-lx, ly}, Vec2{-lx, -ly}, Vec2{lx, -ly}}) leg(c);
+  if (t.legs_per_side == 3)
+    for (double sy : {-1.0, 1.0}) leg({0, sy * ly});
 }
 
 struct DeskSize {
@@ -199,6 +257,12 @@ struct ChairSize {
   // Cantilever (sled) chair: two front uprights of a tube frame whose runners lie below eps; the
   // seat and back hang behind them. A held-out style (docs/navigation.md): no training recipe draws it.
   bool cantilever = false;
+  // The varied style (random_varied_chair; training only). Defaults give the chairs above.
+  bool backless = false;   // a stool
+  int legs = 4;            // 3: a three-legged stool
+  double leg_inset = 0;    // legs set in from the seat's corners
+  int spokes = 5;          // a swivel chair's base
+  double spoke_length = 0.32;
 };
 inline ChairSize random_chair(Rng& r, bool swivel) {
   ChairSize c;
@@ -216,8 +280,35 @@ inline ChairSize random_cantilever_chair(Rng& r) {
   c.cantilever = true;
   return c;
 }
+// The varied style: stools (three or four legs, bar height), legs set in, swivel bases of four or
+// five spokes of other lengths. Never the held-out cantilever's two front uprights.
+inline ChairSize random_varied_chair(Rng& r) {
+  ChairSize c = random_chair(r, false);
+  c.seat = r.uniform(0.35, 0.55);
+  if (r.chance(0.2)) c.seat_height = r.uniform(0.60, 0.80);
+  c.leg_radius = r.uniform(0.008, 0.025);
+  const double kind = r.uniform();
+  if (kind < 0.3) {
+    c.swivel = true;
+    c.spokes = r.chance(0.5) ? 4 : 5;
+    c.spoke_length = r.uniform(0.25, 0.36);
+  } else {
+    c.leg_inset = r.uniform(0.0, 0.08);
+    if (kind < 0.55) {
+      c.backless = true;
+      c.legs = r.chance(0.5) ? 3 : 4;
+    }
+  }
+  return c;
+}
+
+// As chair variant names start: four_legs, swivel, cantilever (held out), and the varied style's stool.
+inline std::string chair_support_name(const ChairSize& c) {
+  return c.swivel ? "swivel" : c.cantilever ? "cantilever" : c.backless ? "stool" : "four_legs";
+}
+
 inline Obb chair_obb(Pose2D p, const ChairSize& c) {
-  const double h = c.swivel ? 0.33 : 0.5 * c.seat;
+  const double h = c.swivel ? (c.spoke_length > 0.32 ? c.spoke_length + 0.01 : 0.33) : 0.5 * c.seat;
   return {{p.x, p.y}, p.yaw, h, h};
 }
 
@@ -225,8 +316,9 @@ inline void add_chair(Scene& s, Pose2D p, const ChairSize& c, std::string varian
   s.begin_object(Family::chair, std::move(variant), p);
   const double h = 0.5 * c.seat, under = c.seat_height - c.seat_thickness;
   add_box(s, p, {0, 0}, h, h, under, c.seat_height);
-  add_box(s, p, {0, -h + 0.5 * c.back_thickness}, h, 0.5 * c.back_thickness, c.seat_height,
-          c.seat_height + c.back_height);
+  if (!c.backless)
+    add_box(s, p, {0, -h + 0.5 * c.back_thickness}, h, 0.5 * c.back_thickness, c.seat_height,
+            c.seat_height + c.back_height);
   if (c.cantilever) {
     const double x = h - 0.02, tube = 0.012;
     for (double sx : {-1.0, 1.0}) {
@@ -238,14 +330,21 @@ inline void add_chair(Scene& s, Pose2D p, const ChairSize& c, std::string varian
   if (c.swivel) {
     add_post(s, p, {0, 0}, 0.03, 0.10, under);
     // Five spokes just above eps: the robot's wheels hit them, the laser passes over them.
-    for (int k = 0; k < 5; ++k) {
-      const double a = two_pi * k / 5;
+    for (int k = 0; k < c.spokes; ++k) {
+      const double a = two_pi * k / c.spokes;
       const Pose2D spoke{p.x, p.y, p.yaw + a};
-      add_box(s, spoke, {0.16, 0}, 0.16, 0.02, 0.04, 0.10);
+      add_box(s, spoke, {0.5 * c.spoke_length, 0}, 0.5 * c.spoke_length, 0.02, 0.04, 0.10);
     }
     return;
   }
-  const double l = h - c.leg_radius;
+  const double l = h - c.leg_radius - c.leg_inset;
+  if (c.legs == 3) {
+    for (int k = 0; k < 3; ++k) {
+      const double a = two_pi * k / 3 + pi / 2;
+      add_post(s, p, {l * std::cos(a), l * std::sin(a)}, c.leg_radius, 0, under);
+    }
+    return;
+  }
   for (Vec2 q : {Vec2{l, l}, Vec2{-l, l}, Vec2{-l, -l}, Vec2{l, -l}}) add_post(s, p, q, c.leg_radius, 0, under);
 }
 

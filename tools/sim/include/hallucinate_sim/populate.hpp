@@ -102,14 +102,15 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
   // rooms still get the tables their mix asks for.
   auto table = [&](const char* mode) {
     for (int redraw = 0; redraw < 5; ++redraw) {
-      const bool pedestal = r.chance(m.pedestal_table_probability);
-      TableSize t = random_table(r, pedestal);
-      if (!pedestal && m.trestle_table_probability > 0 && r.chance(m.trestle_table_probability)) {
+      const bool varied = m.varied_furniture_probability > 0 && r.chance(m.varied_furniture_probability);
+      const bool pedestal = varied ? false : r.chance(m.pedestal_table_probability);
+      TableSize t = varied ? random_varied_table(r) : random_table(r, pedestal);
+      if (!varied && !pedestal && m.trestle_table_probability > 0 && r.chance(m.trestle_table_probability)) {
         t.trestle = true;
         t.panel_thickness = r.uniform(0.03, 0.06);
         t.panel_inset = r.uniform(0.05, 0.2);
       }
-      std::string variant = std::string(pedestal ? "pedestal_" : t.trestle ? "trestle_" : "four_legs_") + mode;
+      std::string variant = table_support_name(t) + "_" + mode;
       Pose2D placed{};
       auto make = [&](Pose2D p, bool build) {
         if (build) {
@@ -134,7 +135,7 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
         box = place.free_standing(m.free_table_wall_clearance, make);
       }
       if (box < 0) continue;
-      if (!pedestal) tables.push_back({box, placed, t});
+      if (!t.pedestal && !t.twin_columns) tables.push_back({box, placed, t});  // chairs fit under
       return;
     }
   };
@@ -221,8 +222,14 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
   // Chairs pushed under four-legged tables: seat front under the top, back outside it.
   for (int k = draw(r, m.chairs_at_tables); k > 0 && !tables.empty(); --k) {
     const TableSpot& ts = tables[static_cast<std::size_t>(r.integer(0, static_cast<int>(tables.size()) - 1))];
+    const bool varied = m.varied_furniture_probability > 0 && r.chance(m.varied_furniture_probability);
     ChairSize c = random_chair(r, false);
-    if (m.cantilever_chair_probability > 0) c.cantilever = r.chance(m.cantilever_chair_probability);
+    if (varied) {
+      c = random_varied_chair(r);
+      c.swivel = false;  // a chair pushed under a table stands on legs
+    } else if (m.cantilever_chair_probability > 0) {
+      c.cantilever = r.chance(m.cantilever_chair_probability);
+    }
     const double side = r.chance(0.5) ? 1.0 : -1.0;
     const double end = ts.size.trestle ? ts.size.panel_inset + ts.size.panel_thickness : ts.size.leg_inset + ts.size.leg_radius;
     const double room_x = 0.5 * ts.size.length - end - 0.5 * c.seat - 0.03;
@@ -232,15 +239,16 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
     const Vec2 w = local_to_world(ts.pose, local);
     const Pose2D p{w.x, w.y, ts.pose.yaw + (side > 0 ? pi : 0.0)};  // facing the table
     place.at(p, [&](Pose2D q, bool build) {
-      if (build) add_chair(s, q, c, c.cantilever ? "cantilever_at_table" : "at_table");
+      if (build) add_chair(s, q, c, c.cantilever ? "cantilever_at_table" : c.backless ? "stool_at_table" : "at_table");
       return chair_obb(q, c);
     }, ts.box);
   }
   for (int k = draw(r, m.chairs_free); k > 0; --k) {
-    ChairSize c = random_chair(r, r.chance(m.swivel_chair_probability));
-    if (!c.swivel && m.cantilever_chair_probability > 0) c.cantilever = r.chance(m.cantilever_chair_probability);
+    const bool varied = m.varied_furniture_probability > 0 && r.chance(m.varied_furniture_probability);
+    ChairSize c = varied ? random_varied_chair(r) : random_chair(r, r.chance(m.swivel_chair_probability));
+    if (!varied && !c.swivel && m.cantilever_chair_probability > 0) c.cantilever = r.chance(m.cantilever_chair_probability);
     place.free_standing(1.0, [&](Pose2D p, bool build) {
-      if (build) add_chair(s, p, c, c.swivel ? "swivel_alone" : c.cantilever ? "cantilever_alone" : "four_legs_alone");
+      if (build) add_chair(s, p, c, chair_support_name(c) + "_alone");
       return chair_obb(p, c);
     });
   }

@@ -43,6 +43,10 @@ struct MixSpec {
   // Held-out styles (docs/navigation.md): 0 in every training split; at 0 no random number is drawn.
   double trestle_table_probability = 0.0;    // a four-legged table is built on trestle panels instead
   double cantilever_chair_probability = 0.0; // a four-legged chair is a cantilever (sled) chair instead
+  // The varied style (families.hpp: other heights, six legs, two columns, T-legs, stools, other swivel
+  // bases; none of the held-out styles): each table and chair is drawn from it with this probability.
+  // At 0 no random number is drawn (older recipes give the same bytes).
+  double varied_furniture_probability = 0.0;
   IntRange desks{0, 2};
   IntRange chairs_free{0, 2};
   IntRange chairs_at_tables{0, 4};
@@ -108,6 +112,7 @@ inline void read_mix(SectionReader& r, MixSpec& m) {
   r.real("pedestal_table_probability", m.pedestal_table_probability, 0, 1);
   r.real("trestle_table_probability", m.trestle_table_probability, 0, 1);
   r.real("cantilever_chair_probability", m.cantilever_chair_probability, 0, 1);
+  r.real("varied_furniture_probability", m.varied_furniture_probability, 0, 1);
   r.count("desks", m.desks, 0, 10);
   r.count("chairs_free", m.chairs_free, 0, 20);
   r.count("chairs_at_tables", m.chairs_at_tables, 0, 20);

@@ -17,8 +17,10 @@
 
 namespace hallucinate::sim {
 
-// Which object styles and layouts a scenario is built from.
-enum class Styles { seen, held_out };
+// Which object styles and layouts a scenario is built from. `varied` (more tables and chairs than the
+// seen styles, none of the held-out ones; families.hpp) is for training scenes only: the benchmark
+// itself draws seen and held-out.
+enum class Styles { seen, held_out, varied };
 
 struct ScenarioFamily {
   const char* name;
@@ -91,21 +93,33 @@ inline void open_door(Scene& s, Rng& r, const TwoRooms& g) {
 
 inline TableSize table_of(Rng& r, Styles st, bool allow_pedestal) {
   if (st == Styles::held_out) return random_trestle_table(r);
+  if (st == Styles::varied) {
+    TableSize t = random_varied_table(r);
+    while (t.pedestal && !allow_pedestal) t = random_varied_table(r);  // 15 % pedestals: ends quickly
+    return t;
+  }
   return random_table(r, allow_pedestal && r.chance(0.3));
 }
 inline ChairSize chair_of(Rng& r, Styles st) {
   if (st == Styles::held_out) return random_cantilever_chair(r);
+  if (st == Styles::varied) return random_varied_chair(r);
   return random_chair(r, r.chance(0.4));
 }
 inline std::string table_variant(const TableSize& t, const char* where) {
-  return std::string(t.pedestal ? "pedestal_" : t.trestle ? "trestle_" : "four_legs_") + where;
+  return table_support_name(t) + "_" + where;
 }
 inline std::string chair_variant(const ChairSize& c, const char* where) {
-  return std::string(c.swivel ? "swivel_" : c.cantilever ? "cantilever_" : "four_legs_") + where;
+  return chair_support_name(c) + "_" + where;
 }
 // Half the distance between the outer edges of a table's supports along its length: legs or panels.
 inline double support_half_span(const TableSize& t) {
-  return t.trestle ? 0.5 * t.length - t.panel_inset : 0.5 * t.length - t.leg_inset + t.leg_radius;
+  if (t.trestle) return 0.5 * t.length - t.panel_inset;
+  if (t.twin_columns) return 0.3 * t.length + t.column_radius;
+  return 0.5 * t.length - t.leg_inset + t.leg_radius;
+}
+// The thickness of one support along the table's length.
+inline double support_thickness(const TableSize& t) {
+  return t.trestle ? t.panel_thickness : t.twin_columns ? 2 * t.column_radius : 2 * t.leg_radius;
 }
 // The robot at `robot` facing the goal, give or take a few degrees.
 inline void aim(Scene& s, Vec2 robot, Vec2 goal, Rng& r) {
@@ -123,7 +137,7 @@ inline std::optional<Scene> table_across_doorway(Rng& r, Styles st) {
   t.width = std::min(t.width, 0.9);
   // The supports' inner edges stand at least 0.03 m beyond both jambs.
   const double offset = r.uniform(-0.1, 0.1);
-  if (support_half_span(t) - (t.trestle ? t.panel_thickness : 2 * t.leg_radius) - std::abs(offset) < 0.5 * g.w + 0.03)
+  if (support_half_span(t) - support_thickness(t) - std::abs(offset) < 0.5 * g.w + 0.03)
     return std::nullopt;
   const double gap = r.uniform(0.02, 0.35);
   const Pose2D p{g.Wa - gap - 0.5 * t.width, g.yd + offset, pi / 2 + r.uniform(-0.04, 0.04)};
@@ -328,7 +342,7 @@ inline std::optional<Scene> chairs_beside_path(Rng& r, Styles st) {
     const ChairSize c = chair_of(r, st);
     const double along = r.uniform(1.0, norm(goal - robot) - 0.3), side = r.chance(0.5) ? 1.0 : -1.0;
     // Chair centre so that its footprint's nearest point is 0.42-0.9 m from the path.
-    const double half = c.swivel ? 0.33 : 0.5 * c.seat * std::sqrt(2.0);
+    const double half = c.swivel ? (c.spoke_length > 0.32 ? c.spoke_length + 0.01 : 0.33) : 0.5 * c.seat * std::sqrt(2.0);
     const Vec2 centre = robot + along * u + (side * (r.uniform(0.42, 0.9) + half)) * n;
     add_chair(s, {centre.x, centre.y, r.uniform(-pi, pi)}, c, chair_variant(c, "beside_path"));
   }
