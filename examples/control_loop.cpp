@@ -124,6 +124,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // A HALLUCINATE_ISA the network would ignore: say so rather than time another instruction set.
+  if (const char* problem = hallucinate::simd::isa_request_problem()) {
+    std::fprintf(stderr, "control_loop: %s\n", problem);
+    return 2;
+  }
   const hallucinate::Status s = hallucinate::io::load_safetensors_file(weights, net);
   if (!s) {
     std::fprintf(stderr, "control_loop: %s\n", s.message());

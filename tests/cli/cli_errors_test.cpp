@@ -2,6 +2,7 @@
 // file (nor a temporary) left behind; a malformed command line exits with 2.
 #include <doctest/doctest.h>
 
+#include <cstdlib>
 #include <string>
 
 #include "cli_support.hpp"
@@ -37,6 +38,16 @@ TEST_CASE("a line with the wrong number of beams: its line number and both count
   const std::string dir = scratch("wrong_count");
   spit(dir + "/in.txt", scan_line(126) + "# a comment line\n" + scan_line(125));
   expect_failure("'" + dir + "/in.txt'", dir, 1, "line 3: 125 ranges, but the first scan has 126");
+}
+
+TEST_CASE("a HALLUCINATE_ISA the network would ignore is refused in one line, not silently run past") {
+  const std::string dir = scratch("isa");
+  spit(dir + "/in.txt", scan_line(126));
+  ::setenv("HALLUCINATE_ISA", "avx1024", 1);
+  expect_failure("'" + dir + "/in.txt'", dir, 1, "HALLUCINATE_ISA");
+  ::unsetenv("HALLUCINATE_ISA");
+  const Run ok = run("--weights '" + golden_weights("authors_add_g2") + "' '" + dir + "/in.txt'", dir);
+  CHECK(ok.status == 0);  // the control: the same command without it runs
 }
 
 TEST_CASE("an unparsable value: line and column") {

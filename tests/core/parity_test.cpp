@@ -175,9 +175,22 @@ TEST_CASE("a network runs the widest instruction set the CPU has, or the one HAL
     setenv("HALLUCINATE_ISA", simd::isa_name(isa), 1);
     CHECK(Network<AuthorsSpec<>>().isa() == isa);
   }
-  setenv("HALLUCINATE_ISA", "avx1024", 1);  // unknown: ignored
+  CHECK(simd::isa_request_problem() == nullptr);  // the last one the CPU has
+  setenv("HALLUCINATE_ISA", "avx1024", 1);  // unknown: ignored by the network, reported for programs
   CHECK(Network<AuthorsSpec<>>().isa() == widest);
+  REQUIRE(simd::isa_request_problem() != nullptr);
+  CHECK(std::string(simd::isa_request_problem()).find("none of avx512, avx2, sse2") != std::string::npos);
   unsetenv("HALLUCINATE_ISA");
+  CHECK(simd::isa_request_problem() == nullptr);
   CHECK(simd::cpu_has(simd::Isa::sse2));  // every x86-64 CPU: the path that is always there
+}
+#else
+TEST_CASE("without the dispatch, a set HALLUCINATE_ISA is reported: it would change nothing") {
+  unsetenv("HALLUCINATE_ISA");
+  CHECK(simd::isa_request_problem() == nullptr);
+  setenv("HALLUCINATE_ISA", "sse2", 1);
+  REQUIRE(simd::isa_request_problem() != nullptr);
+  CHECK(std::string(simd::isa_request_problem()).find("no run-time dispatch") != std::string::npos);
+  unsetenv("HALLUCINATE_ISA");
 }
 #endif

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <hallucinate/io/metadata.hpp>
+#include <hallucinate/layers/isa.hpp>
 #include <hallucinate/io/safetensors.hpp>
 
 #include "table1.hpp"
@@ -64,6 +65,11 @@ std::string default_weights_path(const char* argv0) {
 }
 
 std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& flags, std::string& error) {
+  // Every tool loads its model here: a HALLUCINATE_ISA the network would ignore is refused once.
+  if (const char* problem = simd::isa_request_problem()) {
+    error = problem;
+    return nullptr;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = "cannot read weights '" + path + "': " + std::strerror(errno);

@@ -93,7 +93,8 @@ inline void run_with(Isa, const F& f) noexcept {
 #endif
 
 // The instruction set a network runs unless told otherwise: the one HALLUCINATE_ISA names if the
-// CPU has it, else the widest the CPU has. An unknown or unavailable name is ignored.
+// CPU has it, else the widest the CPU has. An unknown or unavailable name is ignored here (making a
+// network cannot fail); isa_request_problem() says what is wrong with it, for programs to refuse.
 inline Isa chosen_isa() noexcept {
 #if HALLUCINATE_DISPATCH
   const char* wanted = std::getenv("HALLUCINATE_ISA");
@@ -104,6 +105,23 @@ inline Isa chosen_isa() noexcept {
     if (cpu_has(isa)) return isa;
 #endif
   return all_isas[0];
+}
+
+// nullptr when HALLUCINATE_ISA is unset or names an instruction set this build dispatches and this
+// CPU has; otherwise why it would be ignored, in one line. Programs check it once at start and
+// refuse to run rather than silently run another instruction set than the one asked for.
+inline const char* isa_request_problem() noexcept {
+  const char* wanted = std::getenv("HALLUCINATE_ISA");
+  if (wanted == nullptr) return nullptr;
+#if HALLUCINATE_DISPATCH
+  for (Isa isa : all_isas)
+    if (std::strcmp(wanted, isa_name(isa)) == 0)
+      return cpu_has(isa) ? nullptr : "HALLUCINATE_ISA names an instruction set this CPU does not have";
+  return "HALLUCINATE_ISA is none of avx512, avx2, sse2";
+#else
+  return "HALLUCINATE_ISA is set, but this build runs its compiler flags' one instruction set (no run-time "
+         "dispatch): unset it";
+#endif
 }
 
 }  // namespace hallucinate::simd
