@@ -29,7 +29,9 @@ flags="$flags --coverage -fprofile-update=single"
 # dispatch would compile parity_test and quant_parity_test three times over under ASan; their AVX2
 # and AVX-512 paths run, unsanitised, in the main suite.
 flags="$flags -DHALLUCINATE_NO_DISPATCH"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$flags" \
+# CMAKE_CXX_FLAGS_DEBUG="": the Debug configuration's own -g came after -g1 and won (full debug
+# information: one unit, train_parity_test.cpp, took 364 s to compile against 205 s with -g1 alone).
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_DEBUG="" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined --coverage" -DHALLUCINATE_BUILD_BENCHMARKS=OFF \
       -DHALLUCINATE_BUILD_TOOLS="${HALLUCINATE_ASAN_TOOLS:-OFF}" -DHALLUCINATE_BUILD_EXAMPLES="${HALLUCINATE_ASAN_TOOLS:-OFF}" \
       -DHALLUCINATE_TEST_NATIVE_VARIANTS=OFF -DHALLUCINATE_TEST_TRAINING_EFFECTS=OFF

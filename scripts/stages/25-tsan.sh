@@ -10,7 +10,8 @@ bash "$root/scripts/install-deps.sh"
 build=$root/build/tsan
 jobs=${HALLUCINATE_JOBS:-$(nproc)}  # parallel jobs; the machine's cores by default
 start=$SECONDS
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-fsanitize=thread -g -O2" \
+# -g1 (line tables: file:line in every report) and no Debug -g after it: a faster build than full -g.
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-fsanitize=thread -g1 -O2" -DCMAKE_CXX_FLAGS_DEBUG="" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" -DHALLUCINATE_BUILD_BENCHMARKS=OFF \
       -DHALLUCINATE_BUILD_TOOLS=OFF -DHALLUCINATE_BUILD_EXAMPLES=OFF
 cmake --build "$build" -j"$jobs" --target thread_test ring_test scan_ring_test

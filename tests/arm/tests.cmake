@@ -25,6 +25,8 @@ set(_hl_arm_tests parity_test loader_test no_allocation_test known_gaps_test sca
 # (belief 1.10e-5 from PyTorch's float32, above the 1e-5 bound; 3.4e-6 from float64).
 function(hallucinate_arm_suite)
   add_test(NAME hostile_input_test_aarch64 COMMAND hostile_input_test "--test-case-exclude=*fewer beams than SIMD lanes*")
+  # 500 arbitrary-bits scans instead of 4000 under qemu (it took 119 s, the suite's longest by far).
+  target_compile_definitions(hostile_input_test PRIVATE HALLUCINATE_TEST_EMULATED=1)
   add_test(NAME head_parity_test_aarch64 COMMAND head_parity_test "--test-case-exclude=a Laplace head matches PyTorch within 1e-5*")
   add_custom_target(aarch64_suite)
   add_dependencies(aarch64_suite ${_hl_arm_tests} hostile_input_test head_parity_test neon_fma_probe neon_fma_probe_control)

@@ -67,11 +67,17 @@ TEST_CASE("special values, each filling a whole scan and mixed into ordinary sca
   CHECK(bad == 0);
 }
 
+// Under emulation (the aarch64 suite runs in qemu, tests/arm/tests.cmake) fewer random scans: the
+// same checks, an eighth of the samples, so the suite keeps to its CI time.
+#ifndef HALLUCINATE_TEST_EMULATED
+#define HALLUCINATE_TEST_EMULATED 0
+#endif
+
 TEST_CASE("arbitrary float bit patterns") {
   Loaded l;
   Bits bits(2);
   long bad = 0;
-  constexpr int scans = 4000;
+  constexpr int scans = HALLUCINATE_TEST_EMULATED ? 500 : 4000;
   for (int s = 0; s < scans; ++s) {
     Net::Scan in;
     for (auto& x : in) x = bits.any_float();
