@@ -8,7 +8,8 @@
 # and evaluates it. One thread; a rerun with the same build gives the same file.
 #   usage: tools/train/train_mixture.sh BUILD WORK      (BUILD: a build with the tools; WORK: scratch)
 #   TRAIN_STYLES=varied: the benchmark-like training scenes in the varied style (docs/dataset.md)
-#   instead of the seen styles; TRAIN_STYLES="seen varied": both.
+#   instead of the seen styles; TRAIN_STYLES="seen varied": both. EXTRA_SPLITS="train_varied ...": more
+#   training splits of tables_passages.recipe.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "$1" && pwd)
@@ -24,7 +25,7 @@ for styles in ${TRAIN_STYLES:-seen}; do
   $py "$root/tools/train/navbench_windows.py" "$work/scenes_$styles" "$work/scene_pairs_$styles"
   scene_sets+=("$work/scene_pairs_$styles")
 done
-train_splits=(train train_passages train_doorways train_doorway_tables train_doorway_tables_deep)
+train_splits=(train train_passages train_doorways train_doorway_tables train_doorway_tables_deep ${EXTRA_SPLITS:-})
 $py - "$data" "$(IFS=,; echo "${scene_sets[*]}")" "${train_splits[@]}" <<'EOF'
 import sys
 import numpy as np
