@@ -1,8 +1,9 @@
 #!/usr/bin/python3
-"""Training pairs from navigation-benchmark-like scenes: the seen-style scenarios that
-`hallucinate-navbench --scenarios DIR --scenarios-only --seed S` wrote (a seed other than the
-benchmark's 2026, so no benchmark scene is trained on), as 126-beam windows: the 126-beam scan itself
-and seven windows cut from the 541-beam scan. Held-out styles are dropped: they stay unseen.
+"""Training pairs from navigation-benchmark-like scenes: the seen-style (or, with --train-styles varied,
+varied-style) scenarios that `hallucinate-navbench --scenarios DIR --scenarios-only --seed S` wrote (a
+seed other than the benchmark's 2026, so no benchmark scene is trained on), as 126-beam windows: the
+126-beam scan itself and seven windows cut from the 541-beam scan. Held-out styles are dropped: they
+stay unseen.
 
     /usr/bin/python3 tools/train/navbench_windows.py SCENARIOS_DIR OUT_DIR   # OUT_DIR/train_{x,y}.npy
 """
@@ -30,7 +31,7 @@ def main():
     os.makedirs(out, exist_ok=True)
     np.save(os.path.join(out, "train_x.npy"), np.concatenate(xs).astype(np.float32))
     np.save(os.path.join(out, "train_y.npy"), np.concatenate(ys).astype(np.float32))
-    print(f"navbench_windows: {int(seen.sum())} seen-style scenarios -> {sum(len(a) for a in xs)} pairs in {out}")
+    print(f"navbench_windows: {int(seen.sum())} not-held-out scenarios -> {sum(len(a) for a in xs)} pairs in {out}")
 
 
 if __name__ == "__main__":

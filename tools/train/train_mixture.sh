@@ -2,14 +2,15 @@
 # Trains the shipped model, weights/default.safetensors, from nothing: a mixture of two Laplace
 # hypotheses per beam (head.hpp) on DeepMixtureSpec (five levels, 16-32-64-128-256), by negative
 # log-likelihood, on the point model's data (tables_passages.recipe, the five training splits of
-# train_shipped.sh) plus training pairs from navigation-benchmark-like scenes of the seen styles drawn
-# with another seed than the benchmark's (tools/train/navbench_windows.py); then chooses its default
+# train_shipped.sh) plus training pairs from navigation-benchmark-like scenes, in the seen styles and in
+# the varied furniture style (docs/dataset.md), drawn with another seed than the benchmark's
+# (tools/train/navbench_windows.py); then chooses its default
 # risk level on validation scenes of the benchmark (seed 11, seen styles; tools/train/choose_risk.py)
 # and evaluates it. One thread; a rerun with the same build gives the same file.
 #   usage: tools/train/train_mixture.sh BUILD WORK      (BUILD: a build with the tools; WORK: scratch)
-#   TRAIN_STYLES=varied: the benchmark-like training scenes in the varied style (docs/dataset.md)
-#   instead of the seen styles; TRAIN_STYLES="seen varied": both. EXTRA_SPLITS="train_varied ...": more
-#   training splits of tables_passages.recipe.
+#   TRAIN_STYLES (default "seen varied", the shipped model's): the styles of the benchmark-like scenes,
+#   one set of scenes per word (seen: the model shipped before this one; varied: docs/dataset.md).
+#   EXTRA_SPLITS="train_varied ...": more training splits of tables_passages.recipe.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "$1" && pwd)
@@ -19,7 +20,7 @@ py=/usr/bin/python3
 data=$work/dataset
 "$build/tools/sim/hallucinate-sim" generate --recipe "$root/tools/sim/recipes/tables_passages.recipe" --out "$data" --quiet
 scene_sets=()
-for styles in ${TRAIN_STYLES:-seen}; do
+for styles in ${TRAIN_STYLES:-seen varied}; do
   "$build/tools/navbench/hallucinate-navbench" --seed 7 --per-family 1500 --scenarios "$work/scenes_$styles" --scenarios-only \
     --train-styles "$styles"
   $py "$root/tools/train/navbench_windows.py" "$work/scenes_$styles" "$work/scene_pairs_$styles"
