@@ -329,7 +329,8 @@ inline void add_chair(Scene& s, Pose2D p, const ChairSize& c, std::string varian
   }
   if (c.swivel) {
     add_post(s, p, {0, 0}, 0.03, 0.10, under);
-    // Five spokes just above eps: the robot's wheels hit them, the laser passes over them.
+    // Spokes just above eps (five; the varied style also four): the robot's wheels hit them, the
+    // laser passes over them.
     for (int k = 0; k < c.spokes; ++k) {
       const double a = two_pi * k / c.spokes;
       const Pose2D spoke{p.x, p.y, p.yaw + a};
