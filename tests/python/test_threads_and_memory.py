@@ -1,5 +1,6 @@
 """The module under load: two Python threads at once give the single-thread answers, the GIL is
 released while the network computes, and 10^5 calls (good and bad) leak nothing."""
+import gc
 import math
 import os
 import sys
@@ -114,10 +115,17 @@ class Memory(unittest.TestCase):
         self.assertLess(grown, 1 << 20, f"RSS grew by {grown} bytes")
 
     def test_no_python_object_is_kept(self):
-        self.calls(1000)
+        # Warm-up under tracing, and a collection before each snapshot: what is measured is what the
+        # calls keep alive, not one-off caches nor cyclic garbage (an exception's traceback) that the
+        # collector had not yet reached. Without these the growth ranged 1.3-22 KB over 8 runs and
+        # failed a fresh-clone CI once; with them 1.8-6.5 KB over 12 runs, and 2.9 MB with four
+        # results in ten kept (the check the test exists for).
         tracemalloc.start()
+        self.calls(1000)
+        gc.collect()
         first = tracemalloc.take_snapshot()
         self.calls(10_000)
+        gc.collect()
         second = tracemalloc.take_snapshot()
         tracemalloc.stop()
         grown = sum(s.size_diff for s in second.compare_to(first, "filename"))
