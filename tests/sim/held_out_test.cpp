@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hallucinate_sim/populate.hpp"
@@ -35,6 +36,23 @@ bool any_starts_with(const std::set<std::string>& names, const std::string& pref
   for (const std::string& n : names)
     if (n.compare(0, prefix.size(), prefix) == 0) return true;
   return false;
+}
+
+// The tables and chairs of the first 20 draws of every navigation family (those with a held-out
+// version only, if asked) in one style: (family name, object).
+std::vector<std::pair<std::string, ObjectInfo>> scenario_furniture(Styles styles, bool held_out_families_only) {
+  std::vector<std::pair<std::string, ObjectInfo>> out;
+  for (const ScenarioFamily& f : scenario_families()) {
+    if (held_out_families_only && !f.has_held_out) continue;
+    for (int k = 0; k < 20; ++k) {
+      Rng r(scene_seed(5, f.name, static_cast<std::uint64_t>(k)));
+      const auto s = f.make(r, styles);
+      if (!s) continue;
+      for (const ObjectInfo& o : s->objects)
+        if (o.family == Family::table || o.family == Family::chair) out.emplace_back(f.name, o);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -101,18 +119,9 @@ TEST_CASE("an L-shaped corridor: the robot's free space has both legs and nothin
 }
 
 TEST_CASE("navigation scenarios in held-out styles use only trestle tables and cantilever chairs") {
-  for (const ScenarioFamily& f : scenario_families()) {
-    if (!f.has_held_out) continue;
-    for (int k = 0; k < 20; ++k) {
-      Rng r(scene_seed(5, f.name, static_cast<std::uint64_t>(k)));
-      const auto s = f.make(r, Styles::held_out);
-      if (!s) continue;
-      for (const ObjectInfo& o : s->objects) {
-        if (o.family != Family::table && o.family != Family::chair) continue;
-        CAPTURE(f.name);
-        CHECK(o.variant.compare(0, o.family == Family::table ? 8 : 11, o.family == Family::table ? "trestle_" : "cantilever_") == 0);
-      }
-    }
+  for (const auto& [family, o] : scenario_furniture(Styles::held_out, true)) {
+    CAPTURE(family);
+    CHECK(o.variant.compare(0, o.family == Family::table ? 8 : 11, o.family == Family::table ? "trestle_" : "cantilever_") == 0);
   }
 }
 
@@ -177,21 +186,9 @@ TEST_CASE("the varied tables and chairs: other supports than the seen styles, no
 
 TEST_CASE("navigation scenarios in the varied style draw no held-out style, and the varied supports") {
   std::set<std::string> names;
-  for (const ScenarioFamily& f : scenario_families()) {
-    for (int k = 0; k < 20; ++k) {
-      Rng r(scene_seed(5, f.name, static_cast<std::uint64_t>(k)));
-      const auto s = f.make(r, Styles::varied);
-      if (!s) continue;
-      for (const ObjectInfo& o : s->objects) {
-        if (o.family != Family::table && o.family != Family::chair) continue;
-        CAPTURE(f.name);
-        CAPTURE(o.variant);
-        CHECK(o.variant.compare(0, 8, "trestle_") != 0);
-        CHECK(o.variant.compare(0, 11, "cantilever_") != 0);
-        names.insert(o.variant.substr(0, o.variant.find('_', o.variant.find('_') + 1)));
-      }
-    }
-  }
+  for (const auto& [family, o] : scenario_furniture(Styles::varied, false)) names.insert(o.variant);
+  CHECK_FALSE(any_starts_with(names, "trestle_"));
+  CHECK_FALSE(any_starts_with(names, "cantilever_"));
   CHECK(any_starts_with(names, "six_legs"));
   CHECK(any_starts_with(names, "twin_columns"));
   CHECK(any_starts_with(names, "t_legs"));

@@ -103,7 +103,7 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
   auto table = [&](const char* mode) {
     for (int redraw = 0; redraw < 5; ++redraw) {
       const bool varied = m.varied_furniture_probability > 0 && r.chance(m.varied_furniture_probability);
-      const bool pedestal = varied ? false : r.chance(m.pedestal_table_probability);
+      const bool pedestal = !varied && r.chance(m.pedestal_table_probability);
       TableSize t = varied ? random_varied_table(r) : random_table(r, pedestal);
       if (!varied && !pedestal && m.trestle_table_probability > 0 && r.chance(m.trestle_table_probability)) {
         t.trestle = true;
