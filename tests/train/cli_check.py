@@ -110,7 +110,36 @@ def main():
     delta = max((td[k].double() - tensors[k].double()).abs().max().item() for k in tensors if k.endswith("weight"))
     check(0 < delta < 0.05, f"fine-tuning moved the weights by {delta} (expected a small, non-zero change)")
 
-    # 5. Bad input: one line on stderr, exit status, no output file.
+    # 5. A cosine schedule: each epoch's rate is PyTorch's CosineAnnealingLR (T_max = the epochs, stepped
+    # once per epoch); its first epoch runs at --lr, so one epoch of it trains exactly as a constant rate;
+    # more epochs train differently.
+    sched = ["--lr", "0.01", "--lr-schedule", "cosine", "--lr-final", "0.0005"]
+    p = run([a.train, "--data", data, "--seed", "4", "--epochs", "4", "--out", out("e.safetensors")] + sched)
+    printed = [float(line.split(" lr ")[1].split()[0]) for line in p.stdout.splitlines() if line.startswith("epoch ")]
+    opt = torch.optim.Adam([torch.zeros(1, requires_grad=True)], lr=0.01)
+    lr_sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=4, eta_min=0.0005)
+    torch_rates = []
+    for _ in range(4):
+        torch_rates.append(opt.param_groups[0]["lr"])
+        opt.step()
+        lr_sched.step()
+    check(len(printed) == 4 and all(abs(c - t) <= 1e-5 * t for c, t in zip(printed, torch_rates)),
+          f"cosine rates {printed} vs PyTorch's {torch_rates}")
+    _, me = load_file(out("e.safetensors"))
+    check(me.get("lr_schedule") == "cosine" and me.get("lr_final") == "0.0005" and me.get("lr_epochs") == "4",
+          f"cosine metadata {me.get('lr_schedule')} {me.get('lr_final')} {me.get('lr_epochs')}")
+    run(common + ["--epochs", "1", "--lr", "0.01", "--out", out("f.safetensors")])
+    run(common + ["--epochs", "1", "--out", out("g.safetensors")] + sched)
+    run(common + ["--epochs", "3", "--lr", "0.01", "--out", out("h.safetensors")])
+    run(common + ["--epochs", "3", "--out", out("i.safetensors")] + sched)
+    tf, _ = load_file(out("f.safetensors"))
+    tg, _ = load_file(out("g.safetensors"))
+    th, _ = load_file(out("h.safetensors"))
+    ti, _ = load_file(out("i.safetensors"))
+    check(all(torch.equal(tf[k], tg[k]) for k in tf), "one cosine epoch trained other than one epoch at --lr")
+    check(any(not torch.equal(th[k], ti[k]) for k in th), "three cosine epochs trained as three at a constant --lr")
+
+    # 6. Bad input: one line on stderr, exit status, no output file.
     bad = out("bad_x.npy")
     with open(bad, "wb") as f:
         f.write(open(os.path.join(data, "train_x.npy"), "rb").read()[:300])
@@ -121,6 +150,11 @@ def main():
         ([a.train, "--train-x", out("none.npy"), "--train-y", out("none.npy"), "--out", out("bad3.safetensors")], 1, "bad3"),
         ([a.train, "--data", data, "--out", out("bad4.safetensors"), "--gamma", "3"], 2, "bad4"),
         ([a.train, "--data", data, "--out", out("bad5.safetensors"), "--bogus"], 2, "bad5"),
+        ([a.train, "--data", data, "--out", out("bad6.safetensors"), "--lr-schedule", "step"], 2, "bad6"),
+        ([a.train, "--data", data, "--out", out("bad7.safetensors"), "--lr-final", "0.0001"], 2, "bad7"),
+        ([a.train, "--data", data, "--out", out("bad8.safetensors"), "--lr-schedule", "cosine", "--lr-final", "0.5"], 2, "bad8"),
+        # a cosine run resumed over more epochs would follow another curve: refused
+        ([a.train, "--data", data, "--seed", "4", "--out", out("i.safetensors"), "--epochs", "4", "--resume"] + sched, 1, None),
         ([a.eval, "--weights", bad, "--data", data], 1, None),
         ([a.eval, "--weights", out("a.safetensors"), "--x", bad, "--y", bad], 1, None),
     ]

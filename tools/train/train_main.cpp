@@ -20,7 +20,8 @@ const char* usage =
     "         [--noise 0.02 (metres, 0 = none)] [--no-flip] [--seed 0] [--threads 2] [--patience 0]\n"
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
     "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|pinball] [--quantile Q]\n"
-    "         [--train-mask F] [--val-mask F] [--time-limit MINUTES]\n"
+    "         [--train-mask F] [--val-mask F] [--time-limit MINUTES] [--lr-schedule constant|cosine]\n"
+    "         [--lr-final 0]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
     "allowed; y: ground truth in metres) and DIR/{train,val}_mask.npy. A label mask (same shape, 1 = the\n"
     "beam has ground truth, 0 = it has none, e.g. a depth camera never saw it) keeps unlabelled beams out\n"
@@ -32,7 +33,8 @@ const char* usage =
     "model starts a laplace/mixture2 model from it. mixture2_deep: the mixture on DeepMixtureSpec (five\n"
     "levels, channels 16,32,64,128,256), trained from scratch. With --init and no --head, the head is the\n"
     "file's (fine-tuning). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
-    "expected to take as long as the last): a robot's training budget.\n";
+    "expected to take as long as the last): a robot's training budget. --lr-schedule cosine: each epoch's\n"
+    "rate falls from --lr towards --lr-final over --epochs (PyTorch's CosineAnnealingLR, T_max = epochs).\n";
 
 struct Settings {
   std::string train_x, train_y, val_x, val_y, train_mask, val_mask, out, checkpoint, init, data, skip, gamma, head;
@@ -147,6 +149,16 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
     best = std::stod(meta_or(f->view, best_key(st).c_str(), "inf"));
     best_epoch = std::stoi(meta_or(f->view, "best_epoch", "0"));
     stale = std::stoi(meta_or(f->view, "stale_epochs", "0"));
+    const std::string schedule = meta_or(f->view, "lr_schedule", "constant");
+    if (schedule != train::schedule_name(st.options.lr.schedule))
+      throw Failure("checkpoint '" + st.checkpoint + "' was made with --lr-schedule " + schedule);
+    if (st.options.lr.schedule == train::LrSchedule::cosine &&
+        (meta_or(f->view, "lr_epochs", "") != std::to_string(st.options.lr.epochs) ||
+         meta_or(f->view, "lr_final", "") != fmt(st.options.lr.final_rate, "%g") ||
+         meta_or(f->view, "lr", "") != fmt(st.options.lr.initial, "%g")))
+      throw Failure("checkpoint '" + st.checkpoint + "' lays its cosine schedule from --lr " + meta_or(f->view, "lr", "?") +
+                    " to --lr-final " + meta_or(f->view, "lr_final", "?") + " over --epochs " + meta_or(f->view, "lr_epochs", "?") +
+                    "; resume with the same");
     if (meta_or(f->view, "seed", "") != std::to_string(st.options.seed))
       throw Failure("checkpoint '" + st.checkpoint + "' was made with --seed " + meta_or(f->view, "seed", "?"));
     if (!st.quiet) std::printf("resuming after epoch %d (best %.6f at epoch %d)\n", first_epoch - 1, best, best_epoch);
@@ -160,7 +172,12 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
   meta["noise_m"] = fmt(st.options.augmentation.noise_metres, "%g");
   meta["flip"] = st.options.augmentation.flip ? "0.5" : "0";
   meta["batch"] = std::to_string(st.options.batch);
-  meta["lr"] = fmt(st.options.lr, "%g");
+  meta["lr"] = fmt(st.options.lr.initial, "%g");
+  if (st.options.lr.schedule != train::LrSchedule::constant) {
+    meta["lr_schedule"] = train::schedule_name(st.options.lr.schedule);
+    meta["lr_final"] = fmt(st.options.lr.final_rate, "%g");
+    meta["lr_epochs"] = std::to_string(st.options.lr.epochs);
+  }
   meta["threads"] = std::to_string(st.options.threads);
   if (!st.init.empty()) meta["init"] = st.init;
   if (!st.train_mask.empty()) meta["label_mask"] = st.train_mask;
@@ -211,6 +228,7 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
     last_epoch_s = seconds;
     if (!st.quiet) {
       std::printf("epoch %d/%d loss %.6f", epoch, st.epochs, loss);
+      if (st.options.lr.schedule != train::LrSchedule::constant) std::printf(" lr %.6g", st.options.lr.at(epoch));
       if (!by_rmsle && trainer.epoch_rmsle() == trainer.epoch_rmsle()) std::printf(" rmsle %.6f", trainer.epoch_rmsle());
       if (val && by_rmsle) std::printf(" val_rmsle %.6f%s", score.rmsle, improved ? " *" : "");
       if (val && !by_rmsle)
@@ -247,8 +265,8 @@ int run(int argc, char** argv) {
     return 0;
   }
   cli::Args a(argc, argv,
-              {"--data", "--train-x", "--train-y", "--val-x", "--val-y", "--out", "--epochs", "--batch", "--lr", "--skip",
-               "--gamma", "--noise", "--seed", "--threads", "--patience", "--checkpoint", "--init", "--max-range", "--head",
+              {"--data", "--train-x", "--train-y", "--val-x", "--val-y", "--out", "--epochs", "--batch", "--lr", "--lr-schedule",
+               "--lr-final", "--skip", "--gamma", "--noise", "--seed", "--threads", "--patience", "--checkpoint", "--init", "--max-range", "--head",
                "--loss", "--quantile", "--train-mask", "--val-mask", "--time-limit"},
               {"--no-flip", "--resume", "--quiet"});
   Settings st;
@@ -323,7 +341,17 @@ int run(int argc, char** argv) {
   if (!(st.max_range > 0)) throw Failure("--max-range must be positive", 2);
   st.options.batch = static_cast<int>(a.integer("--batch", 32, 1, 65536));
   st.options.threads = static_cast<int>(a.integer("--threads", 2, 1, 256));
-  st.options.lr = a.number("--lr", 1e-3);
+  st.options.lr.initial = a.number("--lr", 1e-3);
+  if (!(st.options.lr.initial > 0)) throw Failure("--lr must be a positive number", 2);
+  const std::string schedule = a.get("--lr-schedule", "constant");
+  if (schedule == "cosine") st.options.lr.schedule = train::LrSchedule::cosine;
+  else if (schedule != "constant") throw Failure("--lr-schedule must be constant or cosine, not '" + schedule + "'", 2);
+  if (a.has("--lr-final") && st.options.lr.schedule != train::LrSchedule::cosine)
+    throw Failure("--lr-final is where the cosine schedule ends: give it with --lr-schedule cosine", 2);
+  st.options.lr.final_rate = a.number("--lr-final", 0.0);
+  if (!(st.options.lr.final_rate >= 0 && st.options.lr.final_rate <= st.options.lr.initial))
+    throw Failure("--lr-final must lie in [0, --lr]", 2);
+  st.options.lr.epochs = st.epochs;
   st.options.seed = static_cast<std::uint64_t>(a.integer("--seed", 0, 0, (1LL << 62)));
   st.options.augmentation.flip = !a.has("--no-flip");
   st.options.augmentation.noise_metres = a.number("--noise", 0.02);

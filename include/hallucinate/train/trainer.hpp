@@ -16,6 +16,7 @@
 #include "dataset.hpp"
 #include "evaluate.hpp"
 #include "parameters.hpp"
+#include "schedule.hpp"
 #include "state_dict.hpp"
 
 namespace hallucinate::train {
@@ -23,7 +24,7 @@ namespace hallucinate::train {
 struct TrainOptions {
   int batch = 32;
   int threads = 2;
-  double lr = 1e-3;
+  LearningRate lr;  // schedule.hpp: the rate of each epoch
   Augmentation augmentation;
   std::uint64_t seed = 0;
   Loss loss;  // losses.hpp; automatic: the head's own (RMSLE for the point head)
@@ -58,7 +59,7 @@ class Trainer {
   static_assert(std::is_same<T, float>::value, "the trainer program trains float networks");
 
   Trainer(Parameters<S>& p, const TrainOptions& o) : p_(p), options_(o), pool_(o.threads), backprop_(p, pool_, o.batch, 1e-5, o.loss) {
-    adam_.lr = o.lr;
+    adam_.lr = o.lr.at(1);
     adam_.resize(p.values.size());
   }
 
@@ -69,6 +70,7 @@ class Trainer {
   // One pass over the training pairs in the order of (seed, epoch); returns the mean batch loss.
   double epoch(const Dataset<T>& train, int epoch) {
     const std::vector<int> order = epoch_order(train.count, options_.seed, epoch);
+    adam_.lr = options_.lr.at(epoch);
     double total = 0.0, rmsle = 0.0;
     int batches = 0;
     for (int first = 0; first < train.count; first += options_.batch) {

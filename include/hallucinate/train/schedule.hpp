@@ -1,0 +1,31 @@
+// The learning rate of each epoch. A constant rate keeps Adam's steps as large at the end as at the
+// start, so the last epochs' validation figures jump about and the best one is partly luck; a cosine
+// decay (torch.optim.lr_scheduler.CosineAnnealingLR with T_max = the run's epochs, stepped once per
+// epoch) lets the run settle. A pure function of the epoch, so a resumed run follows the same curve.
+#pragma once
+
+#include <cmath>
+
+#include "../numbers.hpp"
+
+namespace hallucinate::train {
+
+enum class LrSchedule { constant, cosine };
+
+struct LearningRate {
+  double initial = 1e-3;
+  LrSchedule schedule = LrSchedule::constant;
+  double final_rate = 0.0;  // cosine: the rate the curve tends to at the end (PyTorch's eta_min)
+  int epochs = 1;           // cosine: T_max
+
+  // Epochs count from 1, as the trainer prints them; epoch 1 runs at `initial`.
+  double at(int epoch) const noexcept {
+    if (schedule == LrSchedule::constant || epochs <= 0) return initial;
+    const double done = static_cast<double>(epoch - 1) / static_cast<double>(epochs);
+    return final_rate + (initial - final_rate) * 0.5 * (1.0 + std::cos(pi * done));
+  }
+};
+
+inline const char* schedule_name(LrSchedule s) noexcept { return s == LrSchedule::cosine ? "cosine" : "constant"; }
+
+}  // namespace hallucinate::train
