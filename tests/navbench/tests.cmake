@@ -26,3 +26,5 @@ if(TARGET hallucinate-navbench)
 endif()
 # The real-geometry test's casting (tools/navbench/real_geometry.py) on a synthetic cloud.
 add_test(NAME navbench_real_geometry_test COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/real_geometry_test.py)
+# The doorway-ambiguity bound (tools/navbench/ambiguity.py) on hand-made doorways.
+add_test(NAME navbench_ambiguity_test COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/ambiguity_test.py)
