@@ -94,6 +94,19 @@ class Ambiguity(unittest.TestCase):
                              ("glass_door", WALLS + JAMBS + [glass], unseen)])
         self.assertEqual([c[2] for c in cls], [True, False])
 
+    def test_the_clear_width_is_the_widest_run_of_beams_past_the_wall(self):
+        # The 1 m doorway 3 m ahead: beams past it leave it clear; ranges at the wall close it, and a
+        # closed beam in its middle halves the widest run.
+        row = {"index": 0, "robot": (0.0, 0.0, 0.0)}
+        parts = {0: [np.array(p, float) for p in WALLS + JAMBS]}
+        through, along, y = am.doorway_beams(row, parts, 126)
+        far = np.where(through, along + 2.0, 1.0)
+        self.assertAlmostEqual(am.clear_width(far, through, along, y), 1.0, delta=0.03)
+        self.assertEqual(am.clear_width(np.where(through, along, 1.0), through, along, y), 0.0)
+        middle = far.copy()
+        middle[int(np.flatnonzero(through).mean())] = 1.0
+        self.assertAlmostEqual(am.clear_width(middle, through, along, y), 0.5, delta=0.03)
+
     def test_the_bound_is_the_docstrings_arithmetic(self):
         # 2 blocked (both unseen glass doors), 3 free (unseen open doors), budget 2 %: q >= 1 - 0.02 * 2 / 2
         # = 0.98, false blocks >= 0.98 * 3 / 3 = 98 %.

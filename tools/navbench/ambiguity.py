@@ -125,21 +125,37 @@ def classify(rows, parts, scans, beams, matched):
 
 
 def doorway_beams(row, parts, beams):
-    """The beams that cross the wall's face inside the doorway (0.05 m clear of the jambs) and how far
-    along each the face lies."""
+    """The beams that cross the wall's face inside the doorway, how far along each the face lies and
+    where along the wall (y) each crosses it."""
     rx, ry, yaw = row["robot"]
     face, width, centre, _ = doorway(parts[row["index"]])
     angles = yaw + (np.arange(beams) - 0.5 * (beams - 1)) * BEAM_STEP
     c = np.cos(angles)
     with np.errstate(divide="ignore"):
         along = np.where(c > 0, (face - rx) / c, np.inf)
-    through = np.isfinite(along) & (np.abs(ry + along * np.sin(angles) - centre) < 0.5 * width - 0.05)
-    return through, along
+    y = ry + np.where(np.isfinite(along), along, 0.0) * np.sin(angles)
+    through = np.isfinite(along) & (np.abs(y - centre) < 0.5 * width)
+    return through, along, y
+
+
+def clear_width(fused, through, along, y):
+    """The widest run of neighbouring doorway beams whose range passes the wall's face by 0.3 m or
+    more, as a width along the wall (one beam's spacing added)."""
+    best, run = 0.0, []
+    for i in list(np.flatnonzero(through)) + [None]:
+        if i is not None and fused[i] >= along[i] + 0.3 and (not run or i == run[-1] + 1):
+            run.append(i)
+            continue
+        if run:
+            best = max(best, abs(y[run[-1]] - y[run[0]]) + along[run[0]] * BEAM_STEP)
+        run = [i] if i is not None and fused[i] >= along[i] + 0.3 else []
+    return best
 
 
 def model_refusals(rows, parts, scans, beams, cls, model_path, risk, python_dir):
-    """{(family, told apart): (scenarios, refused)}: a doorway counts as refused when the model's fused
-    range r_a falls within 0.3 m of the wall's face (or nearer) on more than half of its beams."""
+    """{(family, told apart): (scenarios, refused)}: a doorway counts as refused when the widest run of
+    its beams whose fused range r_a passes the wall's face by 0.3 m is narrower than 0.7 m (twice the
+    planner's clearance of 0.35 m from anything occupied: rules.hpp)."""
     sys.path.insert(0, python_dir)
     import hallucinate  # the Python module of a build: BUILD/python
 
@@ -148,9 +164,9 @@ def model_refusals(rows, parts, scans, beams, cls, model_path, risk, python_dir)
     by_index = {r["index"]: r for r in rows}
     counts = {}
     for family, index, told_apart in cls:
-        through, along = doorway_beams(by_index[index], parts, beams)
+        through, along, y = doorway_beams(by_index[index], parts, beams)
         fused = np.asarray(h.process(scans[index].astype(np.float32)))
-        refused = through.any() and np.mean(fused[through] < along[through] + 0.3) > 0.5
+        refused = clear_width(fused, through, along, y) < 0.7
         n, k = counts.get((family, told_apart), (0, 0))
         counts[(family, told_apart)] = (n + 1, k + int(refused))
     return counts
@@ -191,8 +207,8 @@ def main():
             if a.weights and not matched:
                 refusals[beams] = model_refusals(rows, parts, scans, beams, cls, a.weights, a.risk, a.python)
     if refusals:
-        print(f"\n{a.weights}{'' if a.risk is None else f' at a = {a.risk:g}'}: doorways refused (r_a within 0.3 m of "
-              "the wall's face on more than half of the doorway's beams), all doorways")
+        print(f"\n{a.weights}{'' if a.risk is None else f' at a = {a.risk:g}'}: doorways refused (the widest run of "
+              "beams whose r_a passes the wall by 0.3 m is narrower than 0.7 m), all doorways")
         print("| scan | glass, seen | glass, unseen | open, leaf unseen | open, leaf seen |")
         print("| --- | ---: | ---: | ---: | ---: |")
         for beams, c in refusals.items():

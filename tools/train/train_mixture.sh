@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Trains the shipped model, weights/default.safetensors, from nothing: a mixture of two Laplace
 # hypotheses per beam (head.hpp) on DeepMixtureSpec (five levels, 16-32-64-128-256), by negative
-# log-likelihood, on the point model's data (tables_passages.recipe, the five training splits of
-# train_shipped.sh) plus training pairs from navigation-benchmark-like scenes, in the seen styles and in
-# the varied furniture style (docs/dataset.md), drawn with another seed than the benchmark's
-# (tools/train/navbench_windows.py); then chooses its default
-# risk level on validation scenes of the benchmark (seed 11, seen styles; tools/train/choose_risk.py)
-# and evaluates it. One thread; a rerun with the same build gives the same file.
+# log-likelihood (Adam, its rate falling from 1e-3 to 1e-5 over 20 epochs on a cosine), on the point
+# model's data (tables_passages.recipe, the five training splits of train_shipped.sh) plus training
+# pairs from navigation-benchmark-like scenes, in the seen styles and in the varied furniture style
+# (docs/dataset.md), drawn with another seed than the benchmark's (tools/train/navbench_windows.py);
+# then chooses its default risk level on validation scenes of the benchmark (seed 11, seen styles;
+# tools/train/choose_risk.py) and evaluates it. One thread; a rerun with the same build gives the same file.
 #   usage: tools/train/train_mixture.sh BUILD WORK      (BUILD: a build with the tools; WORK: scratch)
 #   TRAIN_STYLES (default "seen varied", the shipped model's): the styles of the benchmark-like scenes,
 #   one set of scenes per word (seen: the model shipped before this one; varied: docs/dataset.md).
@@ -38,7 +38,7 @@ for axis in ("x", "y"):
 EOF
 "$build/tools/train/hallucinate-train" --train-x "$data/train_all_x.npy" --train-y "$data/train_all_y.npy" \
   --val-x "$data/val_x.npy" --val-y "$data/val_y.npy" --head mixture2_deep --loss nll --noise 0.02 --threads 1 \
-  --lr 0.001 --seed 3 --epochs 20 --out "$work/model.safetensors" | tee "$work/train.log"
+  --lr 0.001 --lr-schedule cosine --lr-final 0.00001 --seed 3 --epochs 20 --out "$work/model.safetensors" | tee "$work/train.log"
 "$build/tools/navbench/hallucinate-navbench" --no-default-models --seed 11 --per-family 10 \
   --weights "$work/model.safetensors" --name model --risk 0.05,0.1,0.2,0.3,0.5,0.6,0.7,0.8 \
   --csv "$work/validation.csv" > "$work/validation.md"
