@@ -156,9 +156,9 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
         (meta_or(f->view, "lr_epochs", "") != std::to_string(st.options.lr.epochs) ||
          meta_or(f->view, "lr_final", "") != fmt(st.options.lr.final_rate, "%g") ||
          meta_or(f->view, "lr", "") != fmt(st.options.lr.initial, "%g")))
-      throw Failure("checkpoint '" + st.checkpoint + "' lays its cosine schedule from --lr " + meta_or(f->view, "lr", "?") +
-                    " to --lr-final " + meta_or(f->view, "lr_final", "?") + " over --epochs " + meta_or(f->view, "lr_epochs", "?") +
-                    "; resume with the same");
+      throw Failure("checkpoint '" + st.checkpoint + "' lays its cosine schedule from --lr " +
+                    meta_or(f->view, "lr", "?") + " to --lr-final " + meta_or(f->view, "lr_final", "?") +
+                    " over --epochs " + meta_or(f->view, "lr_epochs", "?") + "; resume with the same");
     if (meta_or(f->view, "seed", "") != std::to_string(st.options.seed))
       throw Failure("checkpoint '" + st.checkpoint + "' was made with --seed " + meta_or(f->view, "seed", "?"));
     if (!st.quiet) std::printf("resuming after epoch %d (best %.6f at epoch %d)\n", first_epoch - 1, best, best_epoch);
@@ -265,9 +265,10 @@ int run(int argc, char** argv) {
     return 0;
   }
   cli::Args a(argc, argv,
-              {"--data", "--train-x", "--train-y", "--val-x", "--val-y", "--out", "--epochs", "--batch", "--lr", "--lr-schedule",
-               "--lr-final", "--skip", "--gamma", "--noise", "--seed", "--threads", "--patience", "--checkpoint", "--init", "--max-range", "--head",
-               "--loss", "--quantile", "--train-mask", "--val-mask", "--time-limit"},
+              {"--data", "--train-x", "--train-y", "--val-x", "--val-y", "--out", "--epochs", "--batch", "--lr",
+               "--lr-schedule", "--lr-final", "--skip", "--gamma", "--noise", "--seed", "--threads", "--patience",
+               "--checkpoint", "--init", "--max-range", "--head", "--loss", "--quantile", "--train-mask", "--val-mask",
+               "--time-limit"},
               {"--no-flip", "--resume", "--quiet"});
   Settings st;
   st.data = a.get("--data");
