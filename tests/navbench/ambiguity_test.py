@@ -42,7 +42,7 @@ def write(d, scenes, beams=126):
 
 
 def angles(beams=126):
-    return (np.arange(beams) - 0.5 * (beams - 1)) * am.BEAM_STEP
+    return am.beam_offsets(beams)
 
 
 def returns_from(poly, far=5.0):

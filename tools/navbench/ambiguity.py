@@ -25,7 +25,6 @@ blocks q O open doors; collisions <= c B need q >= 1 - c B / G, hence false bloc
 any other family's.
 """
 import argparse
-import csv
 import math
 import os
 import sys
@@ -34,6 +33,11 @@ import numpy as np
 
 BEAM_STEP = math.radians(0.5)
 GEOMETRIES = (126, 541)
+
+
+def beam_offsets(beams):
+    """Each beam's angle from the robot's heading: the benchmark's scans are centred, 0.5 degree apart."""
+    return (np.arange(beams) - 0.5 * (beams - 1)) * BEAM_STEP
 
 
 def read_scenarios(d):
@@ -105,7 +109,7 @@ def classify(rows, parts, scans, beams, matched):
     """Per candidate scenario: family, index, whether the laser saw what tells it apart. matched: only
     the doorways whose width, distance and offset both families draw."""
     out = []
-    offsets = (np.arange(beams) - 0.5 * (beams - 1)) * BEAM_STEP
+    offsets = beam_offsets(beams)
     for r in rows:
         if r["family"] not in ("glass_door", "open_door") or r["held_out"]:
             continue
@@ -129,7 +133,7 @@ def doorway_beams(row, parts, beams):
     where along the wall (y) each crosses it."""
     rx, ry, yaw = row["robot"]
     face, width, centre, _ = doorway(parts[row["index"]])
-    angles = yaw + (np.arange(beams) - 0.5 * (beams - 1)) * BEAM_STEP
+    angles = yaw + beam_offsets(beams)
     c = np.cos(angles)
     with np.errstate(divide="ignore"):
         along = np.where(c > 0, (face - rx) / c, np.inf)
@@ -141,14 +145,14 @@ def doorway_beams(row, parts, beams):
 def clear_width(fused, through, along, y):
     """The widest run of neighbouring doorway beams whose range passes the wall's face by 0.3 m or
     more, as a width along the wall (one beam's spacing added)."""
-    best, run = 0.0, []
-    for i in list(np.flatnonzero(through)) + [None]:
-        if i is not None and fused[i] >= along[i] + 0.3 and (not run or i == run[-1] + 1):
-            run.append(i)
-            continue
-        if run:
-            best = max(best, abs(y[run[-1]] - y[run[0]]) + along[run[0]] * BEAM_STEP)
-        run = [i] if i is not None and fused[i] >= along[i] + 0.3 else []
+    clear = list(through & (fused >= along + 0.3)) + [False]
+    best, start = 0.0, None
+    for i, c in enumerate(clear):
+        if c and start is None:
+            start = i
+        elif not c and start is not None:
+            best = max(best, abs(y[i - 1] - y[start]) + along[start] * BEAM_STEP)
+            start = None
     return best
 
 
