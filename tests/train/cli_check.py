@@ -128,6 +128,25 @@ def main():
     _, me = load_file(out("e.safetensors"))
     check(me.get("lr_schedule") == "cosine" and me.get("lr_final") == "0.0005" and me.get("lr_epochs") == "4",
           f"cosine metadata {me.get('lr_schedule')} {me.get('lr_final')} {me.get('lr_epochs')}")
+    # A hold: the first epochs at --lr, then the cosine over the rest (PyTorch's SequentialLR of a
+    # ConstantLR at factor 1 and a CosineAnnealingLR with T_max = epochs - hold).
+    p = run([a.train, "--data", data, "--seed", "4", "--epochs", "5", "--lr-hold", "2",
+             "--out", out("eh.safetensors")] + sched)
+    printed = [float(line.split(" lr ")[1].split()[0]) for line in p.stdout.splitlines() if line.startswith("epoch ")]
+    opt = torch.optim.Adam([torch.zeros(1, requires_grad=True)], lr=0.01)
+    lr_sched = torch.optim.lr_scheduler.SequentialLR(opt, [
+        torch.optim.lr_scheduler.ConstantLR(opt, factor=1.0, total_iters=2),
+        torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=3, eta_min=0.0005)], milestones=[2])
+    torch_rates = []
+    for _ in range(5):
+        torch_rates.append(opt.param_groups[0]["lr"])
+        opt.step()
+        lr_sched.step()
+    check(len(printed) == 5 and all(abs(c - t) <= 1e-5 * t for c, t in zip(printed, torch_rates)),
+          f"held cosine rates {printed} vs PyTorch's {torch_rates}")
+    check(printed[:3] == [0.01, 0.01, 0.01] and printed[3] < 0.01, f"held cosine rates {printed}: hold 2 not kept")
+    _, me = load_file(out("eh.safetensors"))
+    check(me.get("lr_hold") == "2" and me.get("lr_epochs") == "5", f"held cosine metadata {me.get('lr_hold')}")
     run(common + ["--epochs", "1", "--lr", "0.01", "--out", out("f.safetensors")])
     run(common + ["--epochs", "1", "--out", out("g.safetensors")] + sched)
     run(common + ["--epochs", "3", "--lr", "0.01", "--out", out("h.safetensors")])
@@ -155,6 +174,12 @@ def main():
         ([a.train, "--data", data, "--out", out("bad8.safetensors"), "--lr-schedule", "cosine", "--lr-final", "0.5"], 2, "bad8"),
         # a cosine run resumed over more epochs would follow another curve: refused
         ([a.train, "--data", data, "--seed", "4", "--out", out("i.safetensors"), "--epochs", "4", "--resume"] + sched, 1, None),
+        # ... and so would one resumed with another hold
+        ([a.train, "--data", data, "--seed", "4", "--out", out("eh.safetensors"), "--epochs", "5", "--lr-hold", "1",
+          "--resume"] + sched, 1, None),
+        ([a.train, "--data", data, "--out", out("bad9.safetensors"), "--lr-hold", "1"], 2, "bad9"),
+        ([a.train, "--data", data, "--out", out("bad10.safetensors"), "--epochs", "3", "--lr-hold", "3"] + sched, 2, "bad10"),
+        ([a.train, "--data", data, "--out", out("bad11.safetensors"), "--lr-hold", "-1"] + sched, 2, "bad11"),
         ([a.eval, "--weights", bad, "--data", data], 1, None),
         ([a.eval, "--weights", out("a.safetensors"), "--x", bad, "--y", bad], 1, None),
     ]

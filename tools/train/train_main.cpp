@@ -21,7 +21,7 @@ const char* usage =
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
     "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|pinball] [--quantile Q]\n"
     "         [--train-mask F] [--val-mask F] [--time-limit MINUTES] [--lr-schedule constant|cosine]\n"
-    "         [--lr-final 0]\n"
+    "         [--lr-final 0] [--lr-hold 0]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
     "allowed; y: ground truth in metres) and DIR/{train,val}_mask.npy. A label mask (same shape, 1 = the\n"
     "beam has ground truth, 0 = it has none, e.g. a depth camera never saw it) keeps unlabelled beams out\n"
@@ -34,7 +34,8 @@ const char* usage =
     "levels, channels 16,32,64,128,256), trained from scratch. With --init and no --head, the head is the\n"
     "file's (fine-tuning). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
     "expected to take as long as the last): a robot's training budget. --lr-schedule cosine: each epoch's\n"
-    "rate falls from --lr towards --lr-final over --epochs (PyTorch's CosineAnnealingLR, T_max = epochs).\n";
+    "rate falls from --lr towards --lr-final over --epochs (PyTorch's CosineAnnealingLR, T_max = epochs);\n"
+    "--lr-hold H keeps --lr for the first H epochs and lays the cosine over the other epochs - H.\n";
 
 struct Settings {
   std::string train_x, train_y, val_x, val_y, train_mask, val_mask, out, checkpoint, init, data, skip, gamma, head;
@@ -155,10 +156,12 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
     if (st.options.lr.schedule == train::LrSchedule::cosine &&
         (meta_or(f->view, "lr_epochs", "") != std::to_string(st.options.lr.epochs) ||
          meta_or(f->view, "lr_final", "") != fmt(st.options.lr.final_rate, "%g") ||
+         meta_or(f->view, "lr_hold", "0") != std::to_string(st.options.lr.hold) ||
          meta_or(f->view, "lr", "") != fmt(st.options.lr.initial, "%g")))
       throw Failure("checkpoint '" + st.checkpoint + "' lays its cosine schedule from --lr " +
                     meta_or(f->view, "lr", "?") + " to --lr-final " + meta_or(f->view, "lr_final", "?") +
-                    " over --epochs " + meta_or(f->view, "lr_epochs", "?") + "; resume with the same");
+                    " over --epochs " + meta_or(f->view, "lr_epochs", "?") + " after --lr-hold " +
+                    meta_or(f->view, "lr_hold", "0") + "; resume with the same");
     if (meta_or(f->view, "seed", "") != std::to_string(st.options.seed))
       throw Failure("checkpoint '" + st.checkpoint + "' was made with --seed " + meta_or(f->view, "seed", "?"));
     if (!st.quiet) std::printf("resuming after epoch %d (best %.6f at epoch %d)\n", first_epoch - 1, best, best_epoch);
@@ -177,6 +180,7 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
     meta["lr_schedule"] = train::schedule_name(st.options.lr.schedule);
     meta["lr_final"] = fmt(st.options.lr.final_rate, "%g");
     meta["lr_epochs"] = std::to_string(st.options.lr.epochs);
+    if (st.options.lr.hold > 0) meta["lr_hold"] = std::to_string(st.options.lr.hold);
   }
   meta["threads"] = std::to_string(st.options.threads);
   if (!st.init.empty()) meta["init"] = st.init;
@@ -266,7 +270,7 @@ int run(int argc, char** argv) {
   }
   cli::Args a(argc, argv,
               {"--data", "--train-x", "--train-y", "--val-x", "--val-y", "--out", "--epochs", "--batch", "--lr",
-               "--lr-schedule", "--lr-final", "--skip", "--gamma", "--noise", "--seed", "--threads", "--patience",
+               "--lr-schedule", "--lr-final", "--lr-hold", "--skip", "--gamma", "--noise", "--seed", "--threads", "--patience",
                "--checkpoint", "--init", "--max-range", "--head", "--loss", "--quantile", "--train-mask", "--val-mask",
                "--time-limit"},
               {"--no-flip", "--resume", "--quiet"});
@@ -353,6 +357,10 @@ int run(int argc, char** argv) {
   if (!(st.options.lr.final_rate >= 0 && st.options.lr.final_rate <= st.options.lr.initial))
     throw Failure("--lr-final must lie in [0, --lr]", 2);
   st.options.lr.epochs = st.epochs;
+  if (a.has("--lr-hold") && st.options.lr.schedule != train::LrSchedule::cosine)
+    throw Failure("--lr-hold is how long the cosine schedule waits: give it with --lr-schedule cosine", 2);
+  st.options.lr.hold = static_cast<int>(a.integer("--lr-hold", 0, 0, 1 << 30));
+  if (st.options.lr.hold >= st.epochs) throw Failure("--lr-hold must be below --epochs (the cosine needs an epoch)", 2);
   st.options.seed = static_cast<std::uint64_t>(a.integer("--seed", 0, 0, (1LL << 62)));
   st.options.augmentation.flip = !a.has("--no-flip");
   st.options.augmentation.noise_metres = a.number("--noise", 0.02);
