@@ -64,6 +64,10 @@ if(TARGET hallucinate-train AND TARGET hallucinate-eval)
             --work ${CMAKE_CURRENT_BINARY_DIR}/train_head_cli)
 endif()
 
+# tools/train/recalibration_study.py on made-up calibration curves whose answers are known.
+add_test(NAME train_recalibration_study_test
+  COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/recalibration_study_check.py)
+
 # Fine-tuning on a robot's own recording (docs/finetune.md), end to end on a tiny simulated drive:
 # hallucinate-sim record, hallucinate-label's refusals, tools/train/finetune.sh.
 if(TARGET hallucinate-train AND TARGET hallucinate-eval AND TARGET hallucinate-label AND TARGET hallucinate-sim)
