@@ -4,9 +4,12 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "evaluate.hpp"
+#include "real_logs.hpp"
 
 using namespace hallucinate;
 using namespace hallucinate::navbench;
@@ -186,4 +189,50 @@ TEST_CASE("a perfect model scores perfectly, the raw laser does not, a phantom m
     CHECK(phantom.false_blocks == phantom.reachable);
     CHECK(phantom.beams.phantoms > phantom.beams.right / 2);
   }
+}
+
+// The real-log table's counting (real_logs.hpp) through pull_in, on a made-up "aces" log (180 beams,
+// no return coded 50.0) and a model row that answers chosen ranges: pull-ins by band and margin, and
+// contact phantoms (an output nearer than 0.2 m where the laser read beyond 0.5 m or saw nothing).
+TEST_CASE("real logs: pull-ins by band and margin, and scans with a contact phantom") {
+  const std::string dir = "navbench_real_log_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/aces.log";
+  auto flaser = [](const std::vector<float>& r) {
+    std::string line = "FLASER " + std::to_string(r.size());
+    for (float x : r) line += " " + std::to_string(x);
+    return line + " 0 0 0 0 0 0 1.0 host 1.0\n";
+  };
+  std::vector<float> laser(180, 2.0f);  // every beam a 2 m return (band 1.5-3 m)
+  laser[10] = 0.4f;                      // a return nearer than contact_laser_min
+  laser[20] = 50.0f;                     // no return
+  laser[30] = 5.0f;                      // band 3-6 m
+  {
+    std::ofstream f(path);
+    f << "# made up\n" << flaser(laser) << flaser(laser) << flaser(laser) << flaser(laser);
+  }
+  int scan = -1;
+  FakeModel model([&](const float* x, float* out, int n) {
+    ++scan;
+    for (int i = 0; i < n; ++i) out[i] = x[i] >= 50.0f ? 30.0f : x[i];
+    if (scan == 1) out[10] = 0.1f;                  // near a 0.4 m return: pulled in, not a contact phantom
+    if (scan == 2) out[20] = 0.1f;                  // a contact phantom on the no-return beam
+    if (scan == 3) out[5] = 0.15f, out[30] = 4.7f;  // a contact phantom on a 2 m return; 5 m pulled in by 0.3 m
+  });
+  PullTally t;
+  std::string error;
+  REQUIRE_MESSAGE(pull_in(model, path, t, error), error);
+  CHECK(t.scans == 4);
+  CHECK(t.contact_scans == 2);
+  CHECK(t.beams[0] == 4);          // beam 10 in every scan
+  CHECK(t.beams[1] == 4 * 177);    // the 2 m beams
+  CHECK(t.beams[2] == 4);          // beam 30; the no-return beam is in no band
+  CHECK(t.pulled[0][0] == 1);      // 0.4 -> 0.1: by 0.3 m, more than 0.1, not 0.5
+  CHECK(t.pulled[0][1] == 0);
+  CHECK(t.pulled[1][0] == 1);      // 2 -> 0.15 by 1.85 m: over every margin
+  CHECK(t.pulled[1][1] == 1);
+  CHECK(t.pulled[1][2] == 1);
+  CHECK(t.pulled[2][0] == 1);      // 5 -> 4.7
+  CHECK(t.pulled[2][1] == 0);
+  std::filesystem::remove_all(dir);
 }

@@ -165,15 +165,16 @@ std::string real_log_table(std::vector<Row>& rows, const std::string& dir) {
   std::ostringstream o;
   o << "#### Real logs, no ground truth: the share of the laser's valid beams pulled in by more than";
   for (std::size_t m = 0; m < pull_margins.size(); ++m) o << (m ? " / " : " ") << pull_margins[m];
-  o << " m, by the laser's range\n\n| log | row | scans |";
+  o << " m, by the laser's range; and the scans with a contact phantom (a beam the laser read beyond " << contact_laser_min
+    << " m, or saw no return on, fused nearer than " << contact_range << " m)\n\n| log | row | scans |";
   for (std::size_t b = 0; b + 1 < pull_band_edges.size(); ++b) {
     o << " " << pull_band_edges[b];
     if (b + 2 < pull_band_edges.size()) o << "-" << pull_band_edges[b + 1] << " m |";
     else o << " m and beyond |";
   }
-  o << "\n| --- | --- | ---: |";
+  o << " contact phantoms |\n| --- | --- | ---: |";
   for (std::size_t b = 0; b + 1 < pull_band_edges.size(); ++b) o << " ---: |";
-  o << "\n";
+  o << " ---: |\n";
   int found = 0;
   for (const formats::CarmenLog& log : formats::carmen_logs) {
     const std::string path = dir + "/" + log.name + ".log.gz";
@@ -194,7 +195,9 @@ std::string real_log_table(std::vector<Row>& rows, const std::string& dir) {
         }
         o << " % |";
       }
-      o << "\n";
+      char cell[48];
+      std::snprintf(cell, sizeof cell, " %.1f %% |", t.scans ? 100.0 * double(t.contact_scans) / double(t.scans) : 0.0);
+      o << cell << "\n";
     }
   }
   if (found == 0) return "(no CARMEN logs in " + dir + ": the real-log table is skipped)\n";

@@ -18,12 +18,38 @@ namespace hallucinate::navbench {
 constexpr std::array<double, 5> pull_band_edges{0.0, 1.5, 3.0, 6.0, 1e9};
 constexpr std::array<double, 3> pull_margins{0.1, 0.5, 1.0};
 
+// A contact phantom: a beam the laser read beyond contact_laser_min [m], or saw no return on, that the
+// output puts nearer than contact_range [m]: an obstacle at the robot's own body where the laser saw
+// open space. One is enough for a planner to stop the robot, so the table counts scans that have one.
+constexpr double contact_range = 0.2;
+constexpr double contact_laser_min = 0.5;
+
 struct PullTally {
   // [band]: valid beams, and of them those pulled in by more than each margin.
   std::array<long long, pull_band_edges.size() - 1> beams{};
   std::array<std::array<long long, pull_margins.size()>, pull_band_edges.size() - 1> pulled{};
   long long scans = 0;
+  long long contact_scans = 0;  // scans with at least one contact phantom
 };
+
+// One scan's laser ranges (the log's raw values: at or above range_max is no return) against the
+// model's fused output.
+inline void tally_scan(const float* laser, const float* out, int count, double range_max, PullTally& t) noexcept {
+  ++t.scans;
+  bool contact = false;
+  for (int i = 0; i < count; ++i) {
+    const double x = laser[i], y = out[i];
+    const bool no_return = x >= range_max;
+    contact = contact || ((no_return || x > contact_laser_min) && y < contact_range);
+    if (!(x >= 0.05 && !no_return)) continue;  // no return, or not a reading
+    std::size_t b = 0;
+    while (x >= pull_band_edges[b + 1]) ++b;
+    ++t.beams[b];
+    const double pull = x - y;
+    for (std::size_t m = 0; m < pull_margins.size(); ++m) t.pulled[b][m] += pull > pull_margins[m];
+  }
+  t.contact_scans += contact;
+}
 
 // The text of a (gzip) file, or an error message.
 inline bool read_log(const std::string& path, std::string& text, std::string& error) {
@@ -70,16 +96,7 @@ inline bool pull_in(cli::Model& model, const std::string& path, PullTally& t, st
       out.resize(static_cast<std::size_t>(s.count));
     }
     model.process(s.ranges.data(), out.data());
-    ++t.scans;
-    for (int i = 0; i < s.count; ++i) {
-      const double x = s.ranges[static_cast<std::size_t>(i)];
-      if (!(x >= 0.05 && x < known->range_max)) continue;  // no return, or not a reading
-      std::size_t b = 0;
-      while (x >= pull_band_edges[b + 1]) ++b;
-      ++t.beams[b];
-      const double pull = x - double(out[static_cast<std::size_t>(i)]);
-      for (std::size_t m = 0; m < pull_margins.size(); ++m) t.pulled[b][m] += pull > pull_margins[m];
-    }
+    tally_scan(s.ranges.data(), out.data(), s.count, known->range_max, t);
   }
   if (!reader.status()) return error = path + ": " + reader.status().message(), false;
   return true;
