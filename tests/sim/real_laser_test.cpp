@@ -162,3 +162,36 @@ TEST_CASE("a laser height range gives each scene its own height, the same for ev
   CHECK(hi - lo > 0.2);
   CHECK(scene_laser(LaserSpec::s300(), 7).height == 0.21);  // no range: the recipe's height
 }
+
+TEST_CASE("a laser's reach: beyond it no return, the truth unchanged; a range gives each scene its own") {
+  Scene s;
+  wall_at(s, 8.0);
+  LaserSpec l = LaserSpec::s300().noiseless();
+  const ScanPair full = scan(s, l);
+  CHECK(full.x[63] == doctest::Approx(8.0).epsilon(0.01));
+  l.reach = 5.6;  // a short-range laser: the wall ahead at 8 m is out of its reach
+  const ScanPair near = scan(s, l);
+  CHECK(std::isinf(near.x[63]));
+  CHECK(near.y[63] == doctest::Approx(full.y[63]));  // the truth still sees the wall
+  l.reach = 10;
+  CHECK(scan(s, l).x[63] == doctest::Approx(8.0).epsilon(0.01));
+
+  std::istringstream in("[sensor]\nlaser_range = 4..12\n[split t]\nscenes = 1\nscans_per_scene = 1\n");
+  const Recipe r = parse_recipe(in, "r.recipe");
+  CHECK(r.laser.reach == doctest::Approx(4));
+  CHECK(r.laser.reach_max == doctest::Approx(12));
+  double lo = 100, hi = 0;
+  for (std::uint64_t k = 0; k < 50; ++k) {
+    const LaserSpec sl = scene_laser(r.laser, scene_seed(1, "t", k));
+    CHECK(sl.reach == scene_laser(r.laser, scene_seed(1, "t", k)).reach);
+    CHECK(sl.reach >= 4);
+    CHECK(sl.reach <= 12);
+    CHECK(sl.height == r.laser.height);  // the reach's own stream: the height does not move
+    lo = std::min(lo, sl.reach), hi = std::max(hi, sl.reach);
+  }
+  CHECK(hi - lo > 5);
+  CHECK(scene_laser(LaserSpec::s300(), 7).reach == 0);  // no key: max_range, nothing drawn
+
+  std::istringstream bad("[sensor]\nmax_range = 30\nlaser_range = 10..40\n[split t]\nscenes = 1\nscans_per_scene = 1\n");
+  CHECK_THROWS_WITH_AS(parse_recipe(bad, "bad.recipe"), doctest::Contains("laser_range exceeds max_range"), ConfigError);
+}

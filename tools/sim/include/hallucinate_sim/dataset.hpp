@@ -34,11 +34,13 @@ struct SplitData {
   double seconds = 0;
 };
 
-// The laser of the scene drawn from `scene_seed`: with a height range, its own mounting height, from a
-// random stream of its own (the scene's other draws do not move).
+// The laser of the scene drawn from `scene_seed`: with a height range, its own mounting height, and
+// with a reach range, its own reach, each from a random stream of its own (the scene's other draws do
+// not move).
 inline LaserSpec scene_laser(const LaserSpec& laser, std::uint64_t scene_seed) {
   LaserSpec l = laser;
   if (l.height_max > l.height) l.height = Rng(mix64(scene_seed ^ 0x4E16A7ULL)).uniform(laser.height, laser.height_max);
+  if (l.reach_max > l.reach) l.reach = Rng(mix64(scene_seed ^ 0x5EAC4ULL)).uniform(laser.reach, laser.reach_max);
   return l;
 }
 

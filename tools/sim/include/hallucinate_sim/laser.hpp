@@ -31,6 +31,10 @@ struct LaserSpec {
   double grazing_dropout_probability = 0;  // a beam meeting its surface beyond grazing_angle returns nothing
   double grazing_angle = 1.22;          // [rad] from the surface normal (70 degrees)
   double angular_jitter = 0;            // [rad] sigma of each scan's yaw offset of the laser against the robot
+  // [m] the laser's own reach: beyond it, no return (+inf), as a 5.6 m or 10 m laser reports the far
+  // end of a corridor or an open door; the truth still goes to max_range. 0: max_range. With
+  // reach_max > reach each scene draws its own in [reach, reach_max].
+  double reach = 0, reach_max = 0;
 
   double angle_min() const { return -0.5 * static_cast<double>(beams - 1) * angle_increment + centre_offset; }
   double angle(std::size_t i) const { return angle_min() + static_cast<double>(i) * angle_increment; }
@@ -231,7 +235,7 @@ inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, fl
       x[i] = std::numeric_limits<float>::quiet_NaN();
       continue;
     }
-    if (!(r <= laser.max_range)) {
+    if (!(r <= (laser.reach > 0 ? laser.reach : laser.max_range))) {
       x[i] = std::numeric_limits<float>::infinity();
       continue;
     }

@@ -131,6 +131,7 @@ inline void read_sensor(SectionReader& r, LaserSpec& l, int line) {
   long long beams = static_cast<long long>(l.beams);
   FloatRange sigma{l.noise_sigma_min, l.noise_sigma_max};
   FloatRange height{l.height, std::max(l.height, l.height_max)};
+  FloatRange reach{l.reach, std::max(l.reach, l.reach_max)};
   double laser_increment_deg = l.laser_increment * 180 / pi, jitter_deg = l.angular_jitter * 180 / pi;
   double grazing_deg = l.grazing_angle * 180 / pi;
   r.integer("beams", beams, 1, 720);
@@ -138,6 +139,7 @@ inline void read_sensor(SectionReader& r, LaserSpec& l, int line) {
   r.real("max_range", l.max_range, 0.5, 200);
   r.real("range_min", l.range_min, 0, 5);
   r.range("laser_height", height, 0, 3);  // a range: each scene draws its own
+  r.range("laser_range", reach, 0.5, 200);  // the laser's reach; a range: each scene draws its own
   r.real("laser_increment_deg", laser_increment_deg, 0, 10);
   r.real("mixed_pixel_probability", l.mixed_pixel_probability, 0, 1);
   r.real("grazing_dropout_probability", l.grazing_dropout_probability, 0, 1);
@@ -153,6 +155,10 @@ inline void read_sensor(SectionReader& r, LaserSpec& l, int line) {
   l.noise_sigma_max = sigma.hi;
   l.height = height.lo;
   l.height_max = height.hi > height.lo ? height.hi : 0;
+  l.reach = reach.lo;
+  l.reach_max = reach.hi > reach.lo ? reach.hi : 0;
+  if (l.reach_max > l.max_range || l.reach > l.max_range)
+    r.fail(line, "laser_range exceeds max_range: beyond the model's max range there is nothing to hide");
   l.laser_increment = laser_increment_deg * pi / 180;
   l.angular_jitter = jitter_deg * pi / 180;
   l.grazing_angle = grazing_deg * pi / 180;
