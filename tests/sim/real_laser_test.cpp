@@ -176,8 +176,10 @@ TEST_CASE("a laser's reach: beyond it no return, the truth unchanged; a range gi
   l.reach = 10;
   CHECK(scan(s, l).x[63] == doctest::Approx(8.0).epsilon(0.01));
 
-  std::istringstream in("[sensor]\nlaser_range = 4..12\n[split t]\nscenes = 1\nscans_per_scene = 1\n");
+  std::istringstream in("[sensor]\nlaser_height = 0.1..0.4\nlaser_range = 4..12\n[split t]\nscenes = 1\nscans_per_scene = 1\n");
   const Recipe r = parse_recipe(in, "r.recipe");
+  std::istringstream in_height("[sensor]\nlaser_height = 0.1..0.4\n[split t]\nscenes = 1\nscans_per_scene = 1\n");
+  const Recipe rh = parse_recipe(in_height, "h.recipe");
   CHECK(r.laser.reach == doctest::Approx(4));
   CHECK(r.laser.reach_max == doctest::Approx(12));
   double lo = 100, hi = 0;
@@ -186,12 +188,14 @@ TEST_CASE("a laser's reach: beyond it no return, the truth unchanged; a range gi
     CHECK(sl.reach == scene_laser(r.laser, scene_seed(1, "t", k)).reach);
     CHECK(sl.reach >= 4);
     CHECK(sl.reach <= 12);
-    CHECK(sl.height == r.laser.height);  // the reach's own stream: the height does not move
+    // The reach's own stream: each scene's height is the one it draws without a reach.
+    CHECK(sl.height == scene_laser(rh.laser, scene_seed(1, "t", k)).height);
+    CHECK(sl.height != r.laser.height);
     lo = std::min(lo, sl.reach), hi = std::max(hi, sl.reach);
   }
   CHECK(hi - lo > 5);
   CHECK(scene_laser(LaserSpec::s300(), 7).reach == 0);  // no key: max_range, nothing drawn
 
   std::istringstream bad("[sensor]\nmax_range = 30\nlaser_range = 10..40\n[split t]\nscenes = 1\nscans_per_scene = 1\n");
-  CHECK_THROWS_WITH_AS(parse_recipe(bad, "bad.recipe"), doctest::Contains("laser_range exceeds max_range"), ConfigError);
+  CHECK_THROWS_WITH_AS(parse_recipe(bad, "bad.recipe"), doctest::Contains("exceeds max_range"), ConfigError);
 }

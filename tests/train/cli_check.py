@@ -178,7 +178,8 @@ def main():
         ([a.train, "--data", data, "--seed", "4", "--out", out("eh.safetensors"), "--epochs", "5", "--lr-hold", "1",
           "--resume"] + sched, 1, None),
         ([a.train, "--data", data, "--out", out("bad9.safetensors"), "--lr-hold", "1"], 2, "bad9"),
-        ([a.train, "--data", data, "--out", out("bad10.safetensors"), "--epochs", "3", "--lr-hold", "3"] + sched, 2, "bad10"),
+        # a hold that leaves the cosine one epoch would never lower the rate
+        ([a.train, "--data", data, "--out", out("bad10.safetensors"), "--epochs", "3", "--lr-hold", "2"] + sched, 2, "bad10"),
         ([a.train, "--data", data, "--out", out("bad11.safetensors"), "--lr-hold", "-1"] + sched, 2, "bad11"),
         ([a.eval, "--weights", bad, "--data", data], 1, None),
         ([a.eval, "--weights", out("a.safetensors"), "--x", bad, "--y", bad], 1, None),
@@ -189,6 +190,9 @@ def main():
         if name:
             check(not os.path.exists(out(name + ".safetensors")), f"{name}: output file left behind")
             check(not os.path.exists(out(name + ".safetensors.tmp")), f"{name}: temporary file left behind")
+    p = run([a.train, "--data", data, "--seed", "4", "--out", out("eh.safetensors"), "--epochs", "5", "--lr-hold", "1",
+             "--resume"] + sched, expect=1)
+    check("--lr-hold 2" in p.stderr, f"a resume with another hold was refused for another reason: {p.stderr!r}")
     if failures:
         print(f"{len(failures)} failure(s)")
         sys.exit(1)

@@ -57,6 +57,12 @@ with tempfile.TemporaryDirectory() as d:
     write(bad, {"val": lambda m: m if m < 0.5 else 0.4})
     p = subprocess.run([sys.executable, tool, "--fit", bad, other], capture_output=True, text=True)
     check(p.returncode != 0 and p.stderr.count("\n") == 1 and "error:" in p.stderr, f"falling curve: {p.returncode} {p.stderr!r}")
+    notcsv = os.path.join(d, "other_table.csv")
+    with open(notcsv, "w") as f:
+        f.write("model,a,collisions\nm,0.1,0.5\n")
+    for args in ([notcsv, other], [val, notcsv], [os.path.join(d, "none.csv"), other]):
+        p = subprocess.run([sys.executable, tool, "--fit"] + args, capture_output=True, text=True)
+        check(p.returncode != 0 and p.stderr.count("\n") == 1 and "error:" in p.stderr, f"{args}: {p.returncode} {p.stderr!r}")
     p = subprocess.run([sys.executable, tool, "--fit", val, "--fit-split", "nope", other], capture_output=True, text=True)
     check(p.returncode != 0 and p.stderr.count("\n") == 1 and "error:" in p.stderr, f"missing split: {p.returncode} {p.stderr!r}")
 

@@ -22,29 +22,38 @@ LEVELS = (0.01, 0.05, 0.1, 0.5)
 def curves(path):
     """split -> (model levels, coverage of all beams, coverage of hidden beams), from one CSV."""
     out = {}
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            a, c, h = out.setdefault(r["split"], ([], [], []))
-            a.append(float(r["a"]))
-            c.append(float(r["all"]))
-            h.append(float(r["hidden"]))
+    try:
+        with open(path, newline="") as f:
+            reader = csv.DictReader(f)
+            missing = {"split", "a", "all", "hidden"} - set(reader.fieldnames or [])
+            if missing:
+                sys.exit(f"error: {path}: not a hallucinate-eval --calibration CSV (no {', '.join(sorted(missing))} column)")
+            for r in reader:
+                a, c, h = out.setdefault(r["split"], ([], [], []))
+                a.append(float(r["a"]))
+                c.append(float(r["all"]))
+                h.append(float(r["hidden"]))
+    except (OSError, ValueError) as e:
+        sys.exit(f"error: {path}: {e}")
     return {k: tuple(np.array(x) for x in v) for k, v in out.items()}
 
 
 def fitted_levels(levels, coverage, asked):
     """The model level whose coverage is each asked level (coverage rises with the level: it
-    counts the truths below r_m, and r_m rises with m); None below the grid's first level."""
+    counts the truths below r_m, and r_m rises with m); "below" or "above" off the grid's ends."""
     out = []
     for a in asked:
-        if a < coverage[0] or a > coverage[-1]:
-            out.append(None)
-            continue
-        out.append(float(np.interp(a, coverage, levels)))
+        if a < coverage[0]:
+            out.append("below")
+        elif a > coverage[-1]:
+            out.append("above")
+        else:
+            out.append(float(np.interp(a, coverage, levels)))
     return out
 
 
 def at(levels, coverage, m):
-    return None if m is None else float(np.interp(m, levels, coverage))
+    return m if isinstance(m, str) else float(np.interp(m, levels, coverage))
 
 
 def main():
@@ -59,8 +68,8 @@ def main():
     levels, coverage, _ = fit[a.fit_split]
     if np.any(np.diff(coverage) < 0):
         sys.exit(f"error: {a.fit}: the coverage of split '{a.fit_split}' falls somewhere as the level rises")
-    mapped = fitted_levels(levels, np.maximum.accumulate(coverage), LEVELS)
-    fmt = lambda v: "below the grid" if v is None else f"{v:.4f}"
+    mapped = fitted_levels(levels, coverage, LEVELS)
+    fmt = lambda v: f"{v} the grid" if isinstance(v, str) else f"{v:.4f}"
     print(f"fitted on {a.fit_split}: asked a -> model level: " +
           ", ".join(f"{x:g} -> {fmt(m)}" for x, m in zip(LEVELS, mapped)))
     print()

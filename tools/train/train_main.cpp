@@ -35,7 +35,7 @@ const char* usage =
     "file's (fine-tuning). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
     "expected to take as long as the last): a robot's training budget. --lr-schedule cosine: each epoch's\n"
     "rate falls from --lr towards --lr-final over --epochs (PyTorch's CosineAnnealingLR, T_max = epochs);\n"
-    "--lr-hold H keeps --lr for the first H epochs and lays the cosine over the other epochs - H.\n";
+    "--lr-hold H lays that cosine over the last --epochs - H epochs instead: the first H + 1 run at --lr.\n";
 
 struct Settings {
   std::string train_x, train_y, val_x, val_y, train_mask, val_mask, out, checkpoint, init, data, skip, gamma, head;
@@ -360,7 +360,8 @@ int run(int argc, char** argv) {
   if (a.has("--lr-hold") && st.options.lr.schedule != train::LrSchedule::cosine)
     throw Failure("--lr-hold is how long the cosine schedule waits: give it with --lr-schedule cosine", 2);
   st.options.lr.hold = static_cast<int>(a.integer("--lr-hold", 0, 0, 1 << 30));
-  if (st.options.lr.hold >= st.epochs) throw Failure("--lr-hold must be below --epochs (the cosine needs an epoch)", 2);
+  if (st.options.lr.hold > 0 && st.options.lr.hold > st.epochs - 2)
+    throw Failure("--lr-hold must be at most --epochs - 2: the cosine's first epoch runs at --lr too", 2);
   st.options.seed = static_cast<std::uint64_t>(a.integer("--seed", 0, 0, (1LL << 62)));
   st.options.augmentation.flip = !a.has("--no-flip");
   st.options.augmentation.noise_metres = a.number("--noise", 0.02);

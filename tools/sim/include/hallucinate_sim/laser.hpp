@@ -199,7 +199,8 @@ class ScanCaster {
 };
 
 // Applies the sensor model to noise-free distances, giving what the laser reports:
-// a range in [range_min, max_range], NaN for a dropout, +inf for no return within max_range.
+// a range in [range_min, reach], NaN for a dropout, +inf for no return within the reach (max_range
+// unless the laser's own reach is shorter).
 // Mixed pixels: at a depth edge a real laser's spot covers both surfaces and may report a range
 // between them. Grazing dropouts: a surface met far from its normal sends too little light back.
 // The incidence is estimated from the neighbouring beams' ranges (the surface's slope along the scan).
@@ -215,6 +216,7 @@ inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, fl
   const double sigma = laser.noise_sigma_min == laser.noise_sigma_max
                            ? laser.noise_sigma_min
                            : rng.uniform(laser.noise_sigma_min, laser.noise_sigma_max);
+  const double reach = laser.reach > 0 ? laser.reach : laser.max_range;
   for (std::size_t i = 0; i < laser.beams; ++i) {
     double r = d.solid[i];
     if (d.glass[i] < r && laser.glass_return_probability > 0 && rng.chance(laser.glass_return_probability))
@@ -223,7 +225,7 @@ inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, fl
       // The farther neighbour across an edge (a jump of more than 0.3 m): the spot straddles both.
       double far = r;
       for (std::size_t j : {i - 1, i + 1})
-        if (j < laser.beams && d.solid[j] > r + 0.3) far = std::max(far, std::min(d.solid[j], laser.max_range));
+        if (j < laser.beams && d.solid[j] > r + 0.3) far = std::max(far, std::min(d.solid[j], reach));
       if (far > r && rng.chance(laser.mixed_pixel_probability)) r += rng.uniform() * (far - r);
     }
     if (laser.grazing_dropout_probability > 0 && r < inf && incidence(d, laser, i) > laser.grazing_angle &&
@@ -235,13 +237,13 @@ inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, fl
       x[i] = std::numeric_limits<float>::quiet_NaN();
       continue;
     }
-    if (!(r <= (laser.reach > 0 ? laser.reach : laser.max_range))) {
+    if (!(r <= reach)) {
       x[i] = std::numeric_limits<float>::infinity();
       continue;
     }
     if (sigma > 0) r += sigma * rng.normal();
     if (laser.quantisation > 0) r = std::round(r / laser.quantisation) * laser.quantisation;
-    x[i] = static_cast<float>(std::clamp(r, laser.range_min, laser.max_range));
+    x[i] = static_cast<float>(std::clamp(r, laser.range_min, reach));
   }
 }
 

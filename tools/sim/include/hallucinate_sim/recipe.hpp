@@ -158,7 +158,7 @@ inline void read_sensor(SectionReader& r, LaserSpec& l, int line) {
   l.reach = reach.lo;
   l.reach_max = reach.hi > reach.lo ? reach.hi : 0;
   if (l.reach_max > l.max_range || l.reach > l.max_range)
-    r.fail(line, "laser_range exceeds max_range: beyond the model's max range there is nothing to hide");
+    r.fail(line, "laser_range (this section's or [sensor]'s) exceeds max_range; laser_range = max_range turns it off");
   l.laser_increment = laser_increment_deg * pi / 180;
   l.angular_jitter = jitter_deg * pi / 180;
   l.grazing_angle = grazing_deg * pi / 180;
