@@ -48,6 +48,23 @@ def run(args, expect=0):
     return p
 
 
+def printed_rates(p):
+    """The rates hallucinate-train printed, one per epoch line."""
+    return [float(line.split(" lr ")[1].split()[0]) for line in p.stdout.splitlines() if line.startswith("epoch ")]
+
+
+def pytorch_rates(make_scheduler, epochs, lr=0.01):
+    """The rate of each epoch under a PyTorch scheduler stepped once per epoch, as the trainer does."""
+    opt = torch.optim.Adam([torch.zeros(1, requires_grad=True)], lr=lr)
+    scheduler = make_scheduler(opt)
+    rates = []
+    for _ in range(epochs):
+        rates.append(opt.param_groups[0]["lr"])
+        opt.step()
+        scheduler.step()
+    return rates
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--train", required=True)
@@ -115,14 +132,8 @@ def main():
     # more epochs train differently.
     sched = ["--lr", "0.01", "--lr-schedule", "cosine", "--lr-final", "0.0005"]
     p = run([a.train, "--data", data, "--seed", "4", "--epochs", "4", "--out", out("e.safetensors")] + sched)
-    printed = [float(line.split(" lr ")[1].split()[0]) for line in p.stdout.splitlines() if line.startswith("epoch ")]
-    opt = torch.optim.Adam([torch.zeros(1, requires_grad=True)], lr=0.01)
-    lr_sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=4, eta_min=0.0005)
-    torch_rates = []
-    for _ in range(4):
-        torch_rates.append(opt.param_groups[0]["lr"])
-        opt.step()
-        lr_sched.step()
+    printed = printed_rates(p)
+    torch_rates = pytorch_rates(lambda opt: torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=4, eta_min=0.0005), 4)
     check(len(printed) == 4 and all(abs(c - t) <= 1e-5 * t for c, t in zip(printed, torch_rates)),
           f"cosine rates {printed} vs PyTorch's {torch_rates}")
     _, me = load_file(out("e.safetensors"))
@@ -132,16 +143,10 @@ def main():
     # ConstantLR at factor 1 and a CosineAnnealingLR with T_max = epochs - hold).
     p = run([a.train, "--data", data, "--seed", "4", "--epochs", "5", "--lr-hold", "2",
              "--out", out("eh.safetensors")] + sched)
-    printed = [float(line.split(" lr ")[1].split()[0]) for line in p.stdout.splitlines() if line.startswith("epoch ")]
-    opt = torch.optim.Adam([torch.zeros(1, requires_grad=True)], lr=0.01)
-    lr_sched = torch.optim.lr_scheduler.SequentialLR(opt, [
+    printed = printed_rates(p)
+    torch_rates = pytorch_rates(lambda opt: torch.optim.lr_scheduler.SequentialLR(opt, [
         torch.optim.lr_scheduler.ConstantLR(opt, factor=1.0, total_iters=2),
-        torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=3, eta_min=0.0005)], milestones=[2])
-    torch_rates = []
-    for _ in range(5):
-        torch_rates.append(opt.param_groups[0]["lr"])
-        opt.step()
-        lr_sched.step()
+        torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=3, eta_min=0.0005)], milestones=[2]), 5)
     check(len(printed) == 5 and all(abs(c - t) <= 1e-5 * t for c, t in zip(printed, torch_rates)),
           f"held cosine rates {printed} vs PyTorch's {torch_rates}")
     check(printed[:3] == [0.01, 0.01, 0.01] and printed[3] < 0.01, f"held cosine rates {printed}: hold 2 not kept")
