@@ -36,10 +36,13 @@ struct Case {
   std::array<Verdict, geometries> truth;  // the ground truth's own plans
 };
 
-// The sensor and truth of every case: the default recipe's S300 (docs/dataset.md).
-inline sim::LaserSpec benchmark_laser(std::size_t beams) {
+// The sensor and truth of every case: the default recipe's S300 (docs/dataset.md). A laser_range
+// (0: the S300's own 30 m) shortens its reach, as a 5.6 m or 10 m laser's: the same scenes then show
+// runs of no-return beams, as real buildings' open doors, corridors and windows do.
+inline sim::LaserSpec benchmark_laser(std::size_t beams, double laser_range = 0) {
   sim::LaserSpec l = sim::LaserSpec::s300(beams);
   l.glass_return_probability = 0.01;
+  l.reach = laser_range;
   return l;
 }
 
@@ -91,9 +94,11 @@ inline bool valid(const sim::Scene& s, bool blocked, const sim::TruthSpec& truth
 
 // Draws, scans and validates `count` cases of one family in one style. Deterministic in `seed`.
 // `seen` is the style of the not-held-out cases: Styles::varied only for training scenes
-// (--scenarios-only --train-styles varied), never for the benchmark's own.
+// (--scenarios-only --train-styles varied), never for the benchmark's own. laser_range changes the
+// scans only: the scenes, their validity and the noise draws are those of the full-reach laser.
 inline void draw_cases(const sim::ScenarioFamily& family, bool held_out, int count, std::uint64_t seed,
-                       std::vector<Case>& out, Rejections& why, sim::Styles seen = sim::Styles::seen) {
+                       std::vector<Case>& out, Rejections& why, sim::Styles seen = sim::Styles::seen,
+                       double laser_range = 0) {
   const sim::TruthSpec truth;
   const std::string stream = std::string(family.name) + (held_out ? "/held_out" : seen == sim::Styles::varied ? "/varied" : "/seen");
   for (int k = 0; k < count; ++k) {
@@ -118,7 +123,7 @@ inline void draw_cases(const sim::ScenarioFamily& family, bool held_out, int cou
       bool ok = true;
       for (std::size_t g = 0; g < geometries && ok; ++g) {
         Scan& scan = c.scans[g];
-        scan.laser = benchmark_laser(geometry_beams[g]);
+        scan.laser = benchmark_laser(geometry_beams[g], laser_range);
         sim::PairSimulator simulator(c.scene, scan.laser, truth);
         sim::Rng noise(sim::mix64(s ^ (0xB0A7ULL + g)));
         const sim::ScanPair pair = simulator.simulate(*c.scene.robot, noise);
@@ -137,11 +142,13 @@ inline void draw_cases(const sim::ScenarioFamily& family, bool held_out, int cou
 }
 
 inline std::vector<Case> make_cases(const CaseCounts& counts, std::uint64_t seed, Rejections& why,
-                                    sim::Styles seen = sim::Styles::seen) {
+                                    sim::Styles seen = sim::Styles::seen, double laser_range = 0) {
   std::vector<Case> cases;
   for (const sim::ScenarioFamily& f : sim::scenario_families()) {
-    draw_cases(f, false, f.blocked ? counts.blocked : counts.free, seed, cases, why, seen);
-    if (f.has_held_out) draw_cases(f, true, f.blocked ? counts.held_out_blocked : counts.held_out_free, seed, cases, why);
+    draw_cases(f, false, f.blocked ? counts.blocked : counts.free, seed, cases, why, seen, laser_range);
+    if (f.has_held_out)
+      draw_cases(f, true, f.blocked ? counts.held_out_blocked : counts.held_out_free, seed, cases, why, sim::Styles::seen,
+                 laser_range);
   }
   return cases;
 }

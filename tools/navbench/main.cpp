@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -29,7 +30,7 @@ const char* usage =
     "usage: hallucinate-navbench [--weights FILE [--name NAME] [--risk A,B,...]]... [--no-default-models] [--seed N]\n"
     "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
     "                            [--real-logs DIR] [--csv FILE] [--scenarios-only [--train-styles varied]]\n"
-    "                            [--pairs DIR/SPLIT]...\n"
+    "                            [--pairs DIR/SPLIT]... [--laser-range METRES]\n"
     "Rows: the raw laser, the ground truth, the shipped model, the point model that shipped before it\n"
     "(weights/point.safetensors) and the paper's configuration (weights/paper_config0.safetensors), then\n"
     "every --weights FILE (named NAME or by the file); a\n"
@@ -47,7 +48,10 @@ const char* usage =
     "instead of the seen styles (training scenes only: the benchmark itself never draws them).\n"
     "--pairs DIR/SPLIT: instead of the scenarios, every row's per-beam figures (RMSLE, near miss, near\n"
     "phantom, as above) on the simulator's pairs DIR/SPLIT_x.npy, DIR/SPLIT_y.npy (0.5 degree beams,\n"
-    "centred ahead, 30 m), e.g. a building's unseen scans (docs/finetune.md).\n";
+    "centred ahead, 30 m), e.g. a building's unseen scans (docs/finetune.md).\n"
+    "--laser-range R: the same scenarios scanned by a laser that reaches R metres (default: the S300's\n"
+    "30 m): beyond R no return, as a 5.6 m or 10 m laser reports an open door or a far wall; the truth\n"
+    "and the planner's verdicts on it are unchanged.\n";
 
 std::string pct(int num, int den) {
   if (den == 0) return "-";
@@ -343,6 +347,7 @@ int run(int argc, char** argv) {
   bool scenarios_only = false;
   sim::Styles train_styles = sim::Styles::seen;
   std::vector<std::string> pair_sets;
+  double laser_range = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -404,6 +409,13 @@ int run(int argc, char** argv) {
       logs = value("a folder");
     } else if (a == "--pairs") {
       pair_sets.push_back(value("DIR/SPLIT"));
+    } else if (a == "--laser-range") {
+      const std::string v = value("a range in metres");
+      char* end = nullptr;
+      laser_range = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(laser_range >= 0.5 && laser_range <= benchmark_laser(126).max_range))
+        throw std::runtime_error("--laser-range '" + v + "' is not a range in metres in [0.5, " +
+                                 std::to_string(static_cast<int>(benchmark_laser(126).max_range)) + "]");
     } else {
       throw std::runtime_error("unknown argument '" + a + "' (see --help)");
     }
@@ -436,8 +448,8 @@ int run(int argc, char** argv) {
   }
 
   if (!pair_sets.empty()) {
-    if (scenarios_only || !scenarios.empty() || !drawings.empty() || !csv_file.empty())
-      throw std::runtime_error("--pairs replaces the scenarios: give it without --scenarios, --draw or --csv");
+    if (scenarios_only || !scenarios.empty() || !drawings.empty() || !csv_file.empty() || laser_range > 0)
+      throw std::runtime_error("--pairs replaces the scenarios: give it without --scenarios, --draw, --csv or --laser-range");
     std::string text = pairs_table(rows, pair_sets);
     if (!logs.empty()) text += "\n" + real_log_table(rows, logs);
     std::fputs(text.c_str(), stdout);
@@ -451,7 +463,7 @@ int run(int argc, char** argv) {
   if (per_family > 0) counts = {per_family, per_family, per_family, per_family};
   const auto t0 = std::chrono::steady_clock::now();
   Rejections why;
-  const std::vector<Case> cases = make_cases(counts, seed, why, train_styles);
+  const std::vector<Case> cases = make_cases(counts, seed, why, train_styles, laser_range);
   const auto t1 = std::chrono::steady_clock::now();
   if (!scenarios.empty()) write_scenarios(scenarios, cases);
   if (scenarios_only) {
@@ -472,6 +484,16 @@ int run(int argc, char** argv) {
        << " truth unreached); " << rows.size() << " rows evaluated in " << std::chrono::duration<double>(t2 - t1).count()
        << " s\n\n";
   std::string text = tables(rows, cases, results);
+  if (laser_range > 0) {
+    long long beams = 0, no_return = 0;
+    for (const Case& c : cases)
+      for (const Scan& scan : c.scans)
+        for (float r : scan.x) ++beams, no_return += r == std::numeric_limits<float>::infinity();
+    char line[160];
+    std::snprintf(line, sizeof line, "Laser range %g m: %.1f %% of the beams have no return.\n\n", laser_range,
+                  beams ? 100.0 * double(no_return) / double(beams) : 0.0);
+    text = line + text;
+  }
   if (!logs.empty()) text += real_log_table(rows, logs);
   std::fputs(head.str().c_str(), stdout);
   std::fputs(text.c_str(), stdout);

@@ -237,12 +237,18 @@ inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, fl
       x[i] = std::numeric_limits<float>::quiet_NaN();
       continue;
     }
-    if (!(r <= reach)) {
+    if (!(r <= laser.max_range)) {
       x[i] = std::numeric_limits<float>::infinity();
       continue;
     }
     if (sigma > 0) r += sigma * rng.normal();
     if (laser.quantisation > 0) r = std::round(r / laser.quantisation) * laser.quantisation;
+    // A shorter reach decides on the noisy reading, after the noise draw: a laser of another reach
+    // then sees the same scene with the same noise, and differs only on the beams it cannot reach.
+    if (reach < laser.max_range && r > reach) {
+      x[i] = std::numeric_limits<float>::infinity();
+      continue;
+    }
     x[i] = static_cast<float>(std::clamp(r, laser.range_min, reach));
   }
 }
