@@ -15,7 +15,8 @@
 //   scale_k    = min_scale + softplus(v_{K+k})   softplus(s) = max(s, 0) + log1p(exp(-|s|))
 //   weight_k   = softmax(v_{2K..3K-1})_k         (1 for a single Laplace)
 // Every belief is over the scaled true range (range / max_range); in metres both location and scale
-// are multiplied by max_range. python/hallucinate_ref/heads.py is the PyTorch reference of the same.
+// are multiplied by max_range. The belief is this mixture conditioned on [0, upper], where every true
+// range lies (see truncated_cdf). python/hallucinate_ref/heads.py is the PyTorch reference of the same.
 #pragma once
 
 #include <array>
@@ -195,15 +196,6 @@ inline T laplace_cdf(T r, T mu, T b) noexcept {
   const T half_tail = T(0.5) * exp_nonpositive(-std::fabs(z));
   return select(z < T(0), half_tail, T(1) - half_tail);
 }
-// A Laplace's a-quantile is mu + b * log_tail(a), the same log_tail for every beam (a in (0, 1)).
-template <class T>
-inline T log_tail(T a) noexcept {
-  return a < T(0.5) ? std::log(T(2) * a) : -std::log(T(2) * (T(1) - a));
-}
-template <class T>
-inline T laplace_quantile(T tail, T mu, T b) noexcept {
-  return mu + b * tail;
-}
 template <class T>
 inline T clamp_to(T v, T lo, T hi) noexcept {
   v = select(v > lo, v, lo);  // NaN -> lo
@@ -216,6 +208,7 @@ template <class T>
 inline constexpr int quantile_steps = std::numeric_limits<T>::digits;
 
 namespace detail {
+// The mixture's own P(true range < r), before the conditioning below.
 template <class T, int K, int N>
 inline T cumulative_at(const Belief<T, K, N>& b, std::size_t i, T r) noexcept {
   T p = T(0);
@@ -223,61 +216,86 @@ inline T cumulative_at(const Belief<T, K, N>& b, std::size_t i, T r) noexcept {
     p += b.weight[k][i] * laplace_cdf(r, b.location[k][i], b.scale[k][i]);
   return p;
 }
+// A true range lies in [0, upper] (the simulator and the front end never give another), so the belief
+// is the mixture conditioned on it: P(true range < r) = (F(r) - F(0)) / (F(upper) - F(0)), F the
+// mixture's CDF. Without it a wide component's tail below 0 m is mass "nearer than 0", and r_a of a
+// beam the network is unsure of falls to 0 m: an obstacle inside the robot where the laser saw a wall
+// metres away (the contact phantoms at the edges of no-return runs, docs/navigation.md). Where the
+// mixture has less than min_mass in [0, upper] it says nothing about the beam, and the belief is
+// uniform there. A power of two, the same number in float and double.
+template <class T>
+inline constexpr T min_mass = T(1.0 / 1048576.0);
+template <class T>
+struct Support {
+  T below_zero;  // F(0)
+  T mass;        // F(upper) - F(0)
+  bool informative() const noexcept { return mass >= min_mass<T>; }
+};
+template <class T, int K, int N>
+inline Support<T> support_at(const Belief<T, K, N>& b, std::size_t i) noexcept {
+  const T f0 = cumulative_at(b, i, T(0));
+  return {f0, cumulative_at(b, i, b.upper) - f0};
+}
+template <class T, int K, int N>
+inline T truncated_cdf(const Belief<T, K, N>& b, std::size_t i, T r) noexcept {
+  const Support<T> s = support_at(b, i);
+  const T rc = clamp_to(r, T(0), b.upper);  // NaN -> 0
+  const T conditioned = (cumulative_at(b, i, rc) - s.below_zero) / select(s.informative(), s.mass, T(1));
+  return clamp_to(select(s.informative(), conditioned, rc / b.upper), T(0), T(1));
+}
 }  // namespace detail
 
-// P(true range < r) on beam i.
+// P(true range < r) on beam i, the belief conditioned on [0, upper].
 template <class T, int K, int N>
 inline T cumulative(const Belief<T, K, N>& b, int i, T r) noexcept {
-  return detail::cumulative_at(b, static_cast<std::size_t>(i), r);
+  return detail::truncated_cdf(b, static_cast<std::size_t>(i), r);
 }
 
-// The range r_a per beam with P(true range < r_a) = a, clamped to [0, upper]: a = 0.5 is the median,
-// a = 0.05 a conservative range (the truth is nearer only 5 % of the time). a is clamped into
-// [1e-6, 1 - 1e-6]; callers validate it where it is configured. A mixture's quantile lies between its
-// components' quantiles; bisection there takes quantile_steps steps for every beam.
+// The range r_a per beam with P(true range < r_a) = a, in [0, upper]: a = 0.5 is the median, a = 0.05
+// a conservative range (the truth is nearer only 5 % of the time). a is clamped into [1e-6, 1 - 1e-6];
+// callers validate it where it is configured. The mixture's CDF reaches F(0) + a (F(upper) - F(0))
+// there; bisection on [0, upper] takes quantile_steps steps for every beam and every head.
 template <class T, int K, int N>
 inline void quantile(const Belief<T, K, N>& b, T a, T* out) noexcept {
   a = detail::clamp_to(a, T(1e-6), T(1) - T(1e-6));
-  const T tail = detail::log_tail(a);
   // Beams in blocks, each bisection step over a whole block: the beams' steps are independent, so the
   // processor overlaps them instead of waiting on one beam's chain of steps. Each beam's operations
   // are the same as one beam alone.
   constexpr std::size_t block = 16;
   for (std::size_t first = 0; first < std::size_t(N); first += block) {
     const std::size_t n = std::size_t(N) - first < block ? std::size_t(N) - first : block;
-    T lo[block], hi[block];
+    T lo[block], hi[block], target[block];
+    bool informative[block];
     for (std::size_t j = 0; j < n; ++j) {
-      const std::size_t i = first + j;
-      lo[j] = hi[j] = detail::laplace_quantile(tail, b.location[0][i], b.scale[0][i]);
-      for (std::size_t k = 1; k < std::size_t(K); ++k) {
-        const T q = detail::laplace_quantile(tail, b.location[k][i], b.scale[k][i]);
-        lo[j] = detail::select(q < lo[j], q, lo[j]);
-        hi[j] = detail::select(q > hi[j], q, hi[j]);
+      const detail::Support<T> s = detail::support_at(b, first + j);
+      informative[j] = s.informative();
+      target[j] = s.below_zero + a * s.mass;
+      lo[j] = T(0);
+      hi[j] = b.upper;
+    }
+    for (int step = 0; step < quantile_steps<T>; ++step) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const T mid = T(0.5) * (lo[j] + hi[j]);
+        const bool below = detail::cumulative_at(b, first + j, mid) < target[j];
+        lo[j] = detail::select(below, mid, lo[j]);
+        hi[j] = detail::select(below, hi[j], mid);
       }
     }
-    if constexpr (K > 1) {
-      for (int s = 0; s < quantile_steps<T>; ++s) {
-        for (std::size_t j = 0; j < n; ++j) {
-          const T mid = T(0.5) * (lo[j] + hi[j]);
-          const bool below = detail::cumulative_at(b, first + j, mid) < a;
-          lo[j] = detail::select(below, mid, lo[j]);
-          hi[j] = detail::select(below, hi[j], mid);
-        }
-      }
-    }
-    for (std::size_t j = 0; j < n; ++j) out[first + j] = detail::clamp_to(T(0.5) * (lo[j] + hi[j]), T(0), b.upper);
+    for (std::size_t j = 0; j < n; ++j)
+      out[first + j] = detail::clamp_to(detail::select(informative[j], T(0.5) * (lo[j] + hi[j]), a * b.upper), T(0), b.upper);
   }
 }
 
 // P(an obstacle lies nearer than d on beam i) = P(true range < d), for d in the belief's units.
 template <class T, int K, int N>
 inline void probability_within(const Belief<T, K, N>& b, T d, T* out) noexcept {
-  for (std::size_t i = 0; i < std::size_t(N); ++i) out[i] = detail::clamp_to(detail::cumulative_at(b, i, d), T(0), T(1));
+  for (std::size_t i = 0; i < std::size_t(N); ++i) out[i] = detail::truncated_cdf(b, i, d);
 }
 
 // The belief's standard deviation per beam (a Laplace's is sqrt(2) scale; a mixture's includes how
-// far apart its hypotheses are): the "spread" a planner can keep away from. The variance is a sum of
-// non-negative terms around the mean: E[r^2] - mean^2 would cancel to rounding noise when the scale
+// far apart its hypotheses are): the "spread" a planner can keep away from. It is the mixture's own,
+// before the conditioning on [0, upper]: a beam the network knows nothing of keeps a large spread.
+// The variance is a sum of non-negative terms around the mean: E[r^2] - mean^2 would cancel to rounding noise when the scale
 // is small beside the location (a float's 1e-8 in 0.25 is 4e-5 of spread at the smallest scale).
 template <class T, int K, int N>
 inline void spread(const Belief<T, K, N>& b, T* out) noexcept {

@@ -95,21 +95,39 @@ def laplace_cdf(r, mu, b):
     return torch.where(z < 0, half_tail, 1.0 - half_tail)
 
 
-def laplace_quantile(a, mu, b):
-    """One component's a-quantile, a a Python float in (0, 1)."""
-    if a < 0.5:
-        return mu + b * torch.log(torch.tensor(2.0 * a, dtype=mu.dtype))
-    return mu - b * torch.log(torch.tensor(2.0 * (1.0 - a), dtype=mu.dtype))
-
-
-def cumulative(belief, r):
-    """P(true range < r) per beam [batch, N]; r a float or a [batch, N] tensor. Summed over the
-    components in order, as head.hpp does."""
+def mixture_cdf(belief, r):
+    """The mixture's own P(true range < r) per beam [batch, N], before the truncation; r a float or a
+    [batch, N] tensor. Summed over the components in order, as head.hpp does."""
+    if not torch.is_tensor(r):
+        r = torch.tensor(r, dtype=belief.location.dtype)
     p = None
     for k in range(belief.components):
         term = belief.weight[:, k] * laplace_cdf(r, belief.location[:, k], belief.scale[:, k])
         p = term if p is None else p + term
     return p
+
+
+# Below this mass in [0, upper] the mixture says nothing about the beam; the belief is uniform there.
+MIN_MASS = 1.0 / 1048576.0
+
+
+def support(belief):
+    """F(0) and F(upper) - F(0) per beam: the mixture's mass below 0 and within [0, upper]."""
+    f0 = mixture_cdf(belief, 0.0)
+    return f0, mixture_cdf(belief, belief.upper) - f0
+
+
+def cumulative(belief, r):
+    """P(true range < r) per beam [batch, N] of the belief conditioned on [0, upper], as head.hpp:
+    (F(r) - F(0)) / (F(upper) - F(0)), uniform where that mass is below MIN_MASS."""
+    dtype = belief.location.dtype
+    if not torch.is_tensor(r):
+        r = torch.tensor(r, dtype=dtype)
+    f0, mass = support(belief)
+    rc = torch.clamp(torch.nan_to_num(r, nan=0.0), 0.0, belief.upper)
+    informative = mass >= MIN_MASS
+    conditioned = (mixture_cdf(belief, rc) - f0) / torch.where(informative, mass, torch.ones_like(mass))
+    return torch.clamp(torch.where(informative, conditioned, rc / belief.upper), 0.0, 1.0)
 
 
 def quantile_steps(dtype):
@@ -118,35 +136,34 @@ def quantile_steps(dtype):
 
 
 def quantile(belief, a):
-    """The range r_a per beam with P(true range < r_a) = a, clamped to [0, upper]. A mixture's is
-    bisected between its components' a-quantiles in quantile_steps steps, as head.hpp does."""
+    """The range r_a per beam with P(true range < r_a) = a under the belief conditioned on [0, upper]:
+    the mixture's CDF reaches F(0) + a (F(upper) - F(0)) there, bisected on [0, upper] in
+    quantile_steps steps for every head, as head.hpp does; a * upper where the belief is uniform."""
     a = min(max(float(a), 1e-6), 1.0 - 1e-6)
     dtype = belief.location.dtype
     a_t = torch.tensor(a, dtype=dtype)  # the C++ rounds a to the scalar type first
-    a = float(a_t)
-    lo = laplace_quantile(a, belief.location[:, 0], belief.scale[:, 0])
-    hi = lo
-    for k in range(1, belief.components):
-        q = laplace_quantile(a, belief.location[:, k], belief.scale[:, k])
-        lo = torch.minimum(lo, q)
-        hi = torch.maximum(hi, q)
-    if belief.components > 1:
-        for _ in range(quantile_steps(dtype)):
-            mid = 0.5 * (lo + hi)
-            below = cumulative(belief, mid) < a_t
-            lo = torch.where(below, mid, lo)
-            hi = torch.where(below, hi, mid)
-    return torch.clamp(0.5 * (lo + hi), 0.0, belief.upper)
+    f0, mass = support(belief)
+    target = f0 + a_t * mass
+    lo = torch.zeros_like(f0)
+    hi = torch.full_like(f0, belief.upper)
+    for _ in range(quantile_steps(dtype)):
+        mid = 0.5 * (lo + hi)
+        below = mixture_cdf(belief, mid) < target
+        lo = torch.where(below, mid, lo)
+        hi = torch.where(below, hi, mid)
+    r = torch.where(mass >= MIN_MASS, 0.5 * (lo + hi), a_t * belief.upper)
+    return torch.clamp(r, 0.0, belief.upper)
 
 
 def probability_within(belief, d):
     """P(an obstacle lies nearer than d on each beam) = P(true range < d), d in the belief's units."""
-    return torch.clamp(cumulative(belief, torch.tensor(d, dtype=belief.location.dtype)), 0.0, 1.0)
+    return cumulative(belief, torch.tensor(d, dtype=belief.location.dtype))
 
 
 def spread(belief):
-    """The belief's standard deviation per beam (a Laplace's is sqrt(2) scale): the variance summed
-    around the mean, as head.hpp does (no E[r^2] - mean^2 cancellation)."""
+    """The mixture's own standard deviation per beam, before the truncation to [0, upper] (a Laplace's
+    is sqrt(2) scale): the variance summed around the mean, as head.hpp does (no E[r^2] - mean^2
+    cancellation)."""
     mean = None
     for k in range(belief.components):
         m = belief.weight[:, k] * belief.location[:, k]

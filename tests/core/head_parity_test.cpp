@@ -71,10 +71,10 @@ std::unique_ptr<Network<S>> load_net(const std::string& config) {
 struct GoldenBelief {
   std::vector<test::Matrix> location, scale, weight;
   int row = 0;
-  // The least and the most P(true range < r) on beam t of any belief whose every location, scale and
+  // The least and the most mixture CDF F(r) on beam t of any belief whose every location, scale and
   // weight is within tau of this one's (each component's cdf is monotone in its location and, for a
   // fixed location, in its scale, so the extremes are at the corners).
-  std::pair<double, double> cdf_bounds(int t, double r, double tau) const {
+  std::pair<double, double> mixture_cdf_bounds(int t, double r, double tau) const {
     double lo = 0, hi = 0;
     for (std::size_t k = 0; k < location.size(); ++k) {
       const double mu = location[k].row(row)[t], b = scale[k].row(row)[t], w = weight[k].row(row)[t];
@@ -89,6 +89,15 @@ struct GoldenBelief {
       hi += std::min(w + tau, 1.0) * f_hi;
     }
     return {lo, hi};
+  }
+  // The same for the belief's P(true range < r), the mixture conditioned on [0, 1] (scaled):
+  // (F(r) - F(0)) / (F(1) - F(0)), each mass bounded by the bounds of its two ends.
+  std::pair<double, double> cdf_bounds(int t, double r, double tau) const {
+    const auto f0 = mixture_cdf_bounds(t, 0.0, tau), fr = mixture_cdf_bounds(t, r, tau), f1 = mixture_cdf_bounds(t, 1.0, tau);
+    const double below_lo = std::max(fr.first - f0.second, 0.0), below_hi = fr.second - f0.first;
+    const double all_lo = f1.first - f0.second, all_hi = f1.second - f0.first;
+    if (!(all_lo > 0)) return {0.0, 1.0};
+    return {below_lo / all_hi, std::min(below_hi / all_lo, 1.0)};
   }
 };
 

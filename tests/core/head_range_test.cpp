@@ -146,3 +146,52 @@ TEST_CASE("the scale's fixed-step log1p is within 1 ulp of log1p on [0, 1] (floa
   CHECK(detail::log1p_unit(0.0f) == 0.0f);
   CHECK(detail::log1p_unit(1.0f) == static_cast<float>(std::log(2.0)));
 }
+
+// The belief is the mixture conditioned on [0, upper] (head.hpp): a wide hypothesis near the robot
+// (the beams beside a run of no-return beams) gives the truncated Laplace's quantile, not 0 m, and a
+// belief with (almost) no mass in [0, upper] is uniform there. The closed forms here are computed in
+// long double, apart from head.hpp's bisection.
+TEST_CASE("a wide hypothesis is conditioned on [0, upper]: its low quantiles are not 0 m") {
+  constexpr int N = 4;
+  Belief<float, 1, N> b;
+  b.upper = 30.0f;
+  const float mu[N] = {2.91f, 0.0f, 29.0f, 1.0f}, sd[N] = {25.46f, 3.0f, 40.0f, 1e30f};
+  for (int i = 0; i < N; ++i) {
+    b.location[0][std::size_t(i)] = mu[i];
+    b.scale[0][std::size_t(i)] = sd[i];
+    b.weight[0][std::size_t(i)] = 1.0f;
+  }
+  auto cdf = [](long double r, long double m, long double s) {
+    const long double z = (r - m) / s;
+    return z < 0 ? 0.5L * std::exp(z) : 1 - 0.5L * std::exp(-z);
+  };
+  auto inverse = [](long double p, long double m, long double s) {
+    return p < 0.5L ? m + s * std::log(2 * p) : m - s * std::log(2 * (1 - p));
+  };
+  for (const float a : {0.05f, 0.3f, 0.5f, 0.9f}) {
+    CAPTURE(a);
+    std::array<float, N> r{}, p{};
+    quantile(b, a, r.data());
+    for (int i = 0; i < 3; ++i) {
+      CAPTURE(i);
+      const long double f0 = cdf(0, mu[i], sd[i]), f1 = cdf(30, mu[i], sd[i]);
+      const long double want = inverse(f0 + a * (f1 - f0), mu[i], sd[i]);
+      CHECK(std::fabs(r[std::size_t(i)] - want) <= 1e-4L * 30);
+      CHECK(r[std::size_t(i)] > 0.0f);
+    }
+    CHECK(std::fabs(r[3] - a * 30.0f) <= 1e-5f * 30);  // no mass within 30 m: uniform
+    // And P(true range < r_a) is a again.
+    for (int i = 0; i < N; ++i) p[std::size_t(i)] = cumulative(b, i, r[std::size_t(i)]);
+    for (int i = 0; i < N; ++i) CHECK(std::fabs(p[std::size_t(i)] - a) <= 1e-4f);
+  }
+  // The motivating beam: r_0.3 of a Laplace at 2.91 m with a 25.46 m scale was -9.9 m, clamped to 0.
+  std::array<float, N> r{};
+  quantile(b, 0.3f, r.data());
+  CHECK(r[0] > 5.0f);
+  // Probabilities: nothing below 0 m, all of it below upper.
+  std::array<float, N> w{};
+  probability_within(b, 0.0f, w.data());
+  for (const float v : w) CHECK(v == 0.0f);
+  probability_within(b, 30.0f, w.data());
+  for (const float v : w) CHECK(v == doctest::Approx(1.0f));
+}

@@ -117,7 +117,9 @@ TEST_CASE("NLL training of the mixture head lowers the NLL and calibrates, from 
   CHECK(err1 < 0.75 * err0);
 }
 
-TEST_CASE("a mixture started from a point model gives the point model's output as its median") {
+// Every component starts at the point model's output. (Its median is that output only where the
+// truncation to [0, 1] removes as much mass on both sides, so the locations are what is checked.)
+TEST_CASE("a mixture started from a point model starts every hypothesis at the point model's output") {
   train::Parameters<DefaultSpec> point;
   train::init_like_pytorch(point, 9);
   // Train the point model a little so its running statistics and BatchNorm are not the defaults.
@@ -149,13 +151,12 @@ TEST_CASE("a mixture started from a point model gives the point model's output a
   auto belief = std::make_unique<Network<MixtureSpec>::Belief>();
   double worst = 0, worst_scale = 0, worst_weight = 0;
   for (int s = 0; s < 20; ++s) {
-    float a[N], b[N];
+    float a[N];
     pn->infer(data.scan(s), a, *pws);
-    mn->infer(data.scan(s), b, *mws);
     mn->infer_belief(data.scan(s), *belief, *mws);
     for (int i = 0; i < N; ++i) {
-      worst = std::max(worst, double(std::fabs(a[i] - b[i])));
       for (int k = 0; k < 2; ++k) {
+        worst = std::max(worst, double(std::fabs(belief->location[k][i] - a[i])));
         worst_scale = std::max(worst_scale, std::fabs(belief->scale[k][i] - train::start_scale(k)));
         worst_weight = std::max(worst_weight, std::fabs(belief->weight[k][i] - 0.5));
       }
