@@ -222,9 +222,10 @@ inline T cumulative_at(const Belief<T, K, N>& b, std::size_t i, T r) noexcept {
 // beam the network is unsure of falls to 0 m: an obstacle inside the robot where the laser saw a wall
 // metres away (the contact phantoms at the edges of no-return runs, docs/navigation.md). Where the
 // mixture has less than min_mass in [0, upper] it says nothing about the beam, and the belief is
-// uniform there. A power of two, the same number in float and double.
+// uniform there; above it a float's rounding of F (2^-24) is at most 2^-12 of the conditioned
+// probability. A power of two, the same number in float and double.
 template <class T>
-inline constexpr T min_mass = T(1.0 / 1048576.0);
+inline constexpr T min_mass = T(1.0 / 4096.0);
 template <class T>
 struct Support {
   T below_zero;  // F(0)

@@ -108,7 +108,7 @@ def mixture_cdf(belief, r):
 
 
 # Below this mass in [0, upper] the mixture says nothing about the beam; the belief is uniform there.
-MIN_MASS = 1.0 / 1048576.0
+MIN_MASS = 1.0 / 4096.0
 
 
 def support(belief):
@@ -139,7 +139,8 @@ def quantile(belief, a):
     """The range r_a per beam with P(true range < r_a) = a under the belief conditioned on [0, upper]:
     the mixture's CDF reaches F(0) + a (F(upper) - F(0)) there, bisected on [0, upper] in
     quantile_steps steps for every head, as head.hpp does; a * upper where the belief is uniform."""
-    a = min(max(float(a), 1e-6), 1.0 - 1e-6)
+    a = float(a)
+    a = 1e-6 if a != a else min(max(a, 1e-6), 1.0 - 1e-6)  # NaN -> 1e-6, as head.hpp's clamp
     dtype = belief.location.dtype
     a_t = torch.tensor(a, dtype=dtype)  # the C++ rounds a to the scalar type first
     f0, mass = support(belief)

@@ -274,7 +274,8 @@ void check_float(const std::string& config, int min_rows = 20) {
     // Through the belief is for the rare ill-conditioned beam, not a way round a systematic error.
     CHECK(d->other * 100 <= d->count);
   }
-  if (S::head::components == 1) CHECK(e.quantile.other + e.median.other == 0);  // closed form: well conditioned
+  // One Laplace has one mode and no weights: its quantile is well conditioned on every beam.
+  if (S::head::components == 1) CHECK(e.quantile.other + e.median.other == 0);
 }
 
 }  // namespace

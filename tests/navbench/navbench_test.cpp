@@ -146,45 +146,45 @@ TEST_CASE("the scenarios are drawn deterministically from their seed") {
   CHECK_FALSE(same(a[0].scans[0].x, c[0].scans[0].x));
 }
 
-// --laser-range: the same scenes, robots and noise; only the laser stops at its reach. The truth
-// (y = min(x, analytic truth) where the laser has a range) changes only on the beams cut, where the
-// full laser's noisy reading could lie below it.
+// --laser-range: the same scenes, robots, noise, truth and truth verdicts; only the laser stops at its
+// reach. 5.6 m: a reach that is not a multiple of the 0.01 m quantisation in binary.
 TEST_CASE("a shorter laser range scans the same scenarios and reports nothing beyond its reach") {
   const sim::ScenarioFamily& f = sim::scenario_families().front();
-  std::vector<Case> full, short_reach;
-  Rejections why;
-  const double reach = 3.0;
-  draw_cases(f, false, 4, 7, full, why);
-  draw_cases(f, false, 4, 7, short_reach, why, sim::Styles::seen, reach);
-  REQUIRE(full.size() == short_reach.size());
-  long long cut = 0, kept = 0;
-  for (std::size_t k = 0; k < full.size(); ++k) {
-    CHECK(full[k].seed == short_reach[k].seed);
-    CHECK(full[k].scene.robot->x == short_reach[k].scene.robot->x);
-    for (std::size_t g = 0; g < geometries; ++g) {
-      const Scan &a = full[k].scans[g], &b = short_reach[k].scans[g];
-      REQUIRE(a.x.size() == b.x.size());
-      for (std::size_t i = 0; i < a.x.size(); ++i) {
-        CAPTURE(i);
-        if (std::isnan(a.x[i])) {  // a dropout stays a dropout
-          CHECK(std::isnan(b.x[i]));
-          CHECK(b.y[i] == a.y[i]);
-        } else if (a.x[i] > reach) {
-          CHECK(b.x[i] == std::numeric_limits<float>::infinity());
-          CHECK(b.y[i] >= a.y[i]);
-          CHECK(b.y[i] <= a.y[i] + 0.2f);  // the noise (sigma <= 0.03 m), not another surface
-          ++cut;
-        } else {
-          CHECK(b.x[i] == a.x[i]);
-          CHECK(b.y[i] == a.y[i]);
-          ++kept;
+  for (const double reach : {3.0, 5.6}) {
+    CAPTURE(reach);
+    std::vector<Case> full, short_reach;
+    Rejections why;
+    draw_cases(f, false, 4, 7, full, why);
+    draw_cases(f, false, 4, 7, short_reach, why, sim::Styles::seen, reach);
+    REQUIRE(full.size() == short_reach.size());
+    long long cut = 0, kept = 0;
+    for (std::size_t k = 0; k < full.size(); ++k) {
+      CHECK(full[k].seed == short_reach[k].seed);
+      CHECK(full[k].scene.robot->x == short_reach[k].scene.robot->x);
+      for (std::size_t g = 0; g < geometries; ++g) {
+        const Scan &a = full[k].scans[g], &b = short_reach[k].scans[g];
+        CHECK(a.y == b.y);
+        CHECK(full[k].truth[g].collision == short_reach[k].truth[g].collision);
+        CHECK(full[k].truth[g].reached == short_reach[k].truth[g].reached);
+        REQUIRE(a.x.size() == b.x.size());
+        for (std::size_t i = 0; i < a.x.size(); ++i) {
+          CAPTURE(i);
+          if (std::isnan(a.x[i])) {
+            CHECK(std::isnan(b.x[i]));  // a dropout stays a dropout
+          } else if (a.x[i] > static_cast<float>(reach)) {
+            CHECK(b.x[i] == std::numeric_limits<float>::infinity());
+            cut += std::isfinite(a.x[i]);  // a return the full laser had
+          } else {
+            CHECK(b.x[i] == a.x[i]);
+            ++kept;
+          }
         }
       }
     }
+    // Both kinds of beam occur, so each check above was exercised.
+    CHECK(cut > 0);
+    CHECK(kept > 0);
   }
-  // Both kinds of beam occur, so each check above was exercised.
-  CHECK(cut > 0);
-  CHECK(kept > 0);
 }
 
 TEST_CASE("a perfect model scores perfectly, the raw laser does not, a phantom model is caught") {

@@ -95,7 +95,8 @@ inline bool valid(const sim::Scene& s, bool blocked, const sim::TruthSpec& truth
 // Draws, scans and validates `count` cases of one family in one style. Deterministic in `seed`.
 // `seen` is the style of the not-held-out cases: Styles::varied only for training scenes
 // (--scenarios-only --train-styles varied), never for the benchmark's own. laser_range changes the
-// scans only: the scenes, their validity and the noise draws are those of the full-reach laser.
+// laser scans x only: the scenes, the noise draws, the truth y and its verdicts (so which scenes are
+// kept) are those of the full-reach laser.
 inline void draw_cases(const sim::ScenarioFamily& family, bool held_out, int count, std::uint64_t seed,
                        std::vector<Case>& out, Rejections& why, sim::Styles seen = sim::Styles::seen,
                        double laser_range = 0) {
@@ -123,12 +124,17 @@ inline void draw_cases(const sim::ScenarioFamily& family, bool held_out, int cou
       bool ok = true;
       for (std::size_t g = 0; g < geometries && ok; ++g) {
         Scan& scan = c.scans[g];
-        scan.laser = benchmark_laser(geometry_beams[g], laser_range);
-        sim::PairSimulator simulator(c.scene, scan.laser, truth);
-        sim::Rng noise(sim::mix64(s ^ (0xB0A7ULL + g)));
-        const sim::ScanPair pair = simulator.simulate(*c.scene.robot, noise);
+        const std::uint64_t noise_seed = sim::mix64(s ^ (0xB0A7ULL + g));
+        scan.laser = benchmark_laser(geometry_beams[g]);
+        sim::Rng noise(noise_seed);
+        const sim::ScanPair pair = sim::PairSimulator(c.scene, scan.laser, truth).simulate(*c.scene.robot, noise);
         scan.x = pair.x;
-        scan.y = pair.y;
+        scan.y = pair.y;  // the full laser's truth (y = min(x, truth)), whatever laser_range is
+        if (laser_range > 0) {
+          scan.laser = benchmark_laser(geometry_beams[g], laser_range);
+          sim::Rng same_noise(noise_seed);
+          scan.x = sim::PairSimulator(c.scene, scan.laser, truth).simulate(*c.scene.robot, same_noise).x;
+        }
         c.truth[g] = judge(c.scene, scan.laser, scan.y.data(), c.obstacles);
         // The planner's floor: on the truth it never collides, and a free goal is reached.
         if (c.truth[g].collision) ++why.truth_collides, ok = false;

@@ -225,7 +225,7 @@ inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, fl
       // The farther neighbour across an edge (a jump of more than 0.3 m): the spot straddles both.
       double far = r;
       for (std::size_t j : {i - 1, i + 1})
-        if (j < laser.beams && d.solid[j] > r + 0.3) far = std::max(far, std::min(d.solid[j], reach));
+        if (j < laser.beams && d.solid[j] > r + 0.3) far = std::max(far, std::min(d.solid[j], laser.max_range));
       if (far > r && rng.chance(laser.mixed_pixel_probability)) r += rng.uniform() * (far - r);
     }
     if (laser.grazing_dropout_probability > 0 && r < inf && incidence(d, laser, i) > laser.grazing_angle &&
@@ -243,9 +243,11 @@ inline void measure(const BeamDistances& d, const LaserSpec& laser, Rng& rng, fl
     }
     if (sigma > 0) r += sigma * rng.normal();
     if (laser.quantisation > 0) r = std::round(r / laser.quantisation) * laser.quantisation;
-    // A shorter reach decides on the noisy reading, after the noise draw: a laser of another reach
-    // then sees the same scene with the same noise, and differs only on the beams it cannot reach.
-    if (reach < laser.max_range && r > reach) {
+    // A shorter reach decides on the noisy reading, after the noise draw (and a mixed pixel's, whose
+    // far surface may lie beyond it): a laser of another reach then sees the same scene with the same
+    // random draws, and differs only on the beams it cannot reach. Compared as the float it reports,
+    // so a reading of exactly the reach (5.60 m at 5.6 m) is a return.
+    if (reach < laser.max_range && static_cast<float>(r) > static_cast<float>(reach)) {
       x[i] = std::numeric_limits<float>::infinity();
       continue;
     }
