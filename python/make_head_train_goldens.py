@@ -11,6 +11,8 @@ for float64 and float32:
     masked_rmsle_add_g2     point head, RMSLE, with a label mask
     masked_mixture2_add_g2  mixture of 2 Laplace, NLL, with a label mask
     masked_pinball_add_g2_q0.2  point head, pinball at 0.2, with a label mask
+    truncated_laplace_add_g2    Laplace head, the NLL of the belief conditioned on [0, 1] (truncated_nll)
+    truncated_mixture2_add_g2   mixture of 2 Laplace, truncated_nll
 
 A label mask (include/hallucinate/train/dataset.hpp) marks beams without ground truth (a depth camera
 never saw them); their target is NaN in the batches file, they add nothing to the loss, and the loss is
@@ -37,14 +39,17 @@ from make_train_goldens import BATCH, DTYPES, STEPS, scenes, start  # noqa: E402
 
 MIN_SCALE = 1.0 / 4096.0  # head.hpp's min_scale
 
-# name, skip, gamma, head components (0: point head), pinball level (None: nll; "rmsle"), masked
+# name, skip, gamma, head components (0: point head), pinball level (None: nll; "rmsle"; "truncated":
+# truncated_nll), masked. New configs go last: each takes the next seed.
 CONFIGS = [("laplace_add_g2", "add", Fraction(2), 1, None, False),
            ("mixture2_add_g2", "add", Fraction(2), 2, None, False),
            ("pinball_add_g2_q0.2", "add", Fraction(2), 0, 0.2, False),
            ("pinball_none_g1_2_q0.9", "none", Fraction(1, 2), 0, 0.9, False),
            ("masked_rmsle_add_g2", "add", Fraction(2), 0, "rmsle", True),
            ("masked_mixture2_add_g2", "add", Fraction(2), 2, None, True),
-           ("masked_pinball_add_g2_q0.2", "add", Fraction(2), 0, 0.2, True)]
+           ("masked_pinball_add_g2_q0.2", "add", Fraction(2), 0, 0.2, True),
+           ("truncated_laplace_add_g2", "add", Fraction(2), 1, "truncated", False),
+           ("truncated_mixture2_add_g2", "add", Fraction(2), 2, "truncated", False)]
 
 
 def channels_of(components):
@@ -115,11 +120,19 @@ def loss_of(model, x, y, gamma, components, q):
     mu = location(v[:, :k], gamma)
     b = MIN_SCALE + softplus(v[:, k:2 * k])
     yk = y.unsqueeze(1)
+    # truncated_nll: + log Z, Z = sum_k w_k m_k, m_k the component's mass in [0, 1]
+    mass = -0.5 * (torch.expm1(-mu / b) + torch.expm1(-(1 - mu) / b))
     if k == 1:
-        return masked_mean((torch.log(2 * b) + torch.abs(yk - mu) / b).sum(dim=1), labelled)
+        nll = (torch.log(2 * b) + torch.abs(yk - mu) / b).sum(dim=1)
+        if q == "truncated":
+            nll = nll + torch.log(mass).sum(dim=1)
+        return masked_mean(nll, labelled)
     logw = torch.log_softmax(v[:, 2 * k:3 * k], dim=1)
     a = logw - torch.log(2 * b) - torch.abs(yk - mu) / b
-    return masked_mean(-torch.logsumexp(a, dim=1), labelled)
+    nll = -torch.logsumexp(a, dim=1)
+    if q == "truncated":
+        nll = nll + torch.log((torch.exp(logw) * mass).sum(dim=1))
+    return masked_mean(nll, labelled)
 
 
 def mask_labels(gen, y):
@@ -137,9 +150,11 @@ def mask_labels(gen, y):
     return y
 
 
-def start_head(model, gen, components):
+def start_head(model, gen, components, scale_bias=-3.0):
     """make_train_goldens.start, then the last BatchNorm per channel: locations 0.5 +- 0.3 (ReLU and
-    clamp both cut some beams), scales around softplus(-3) = 0.05 (a few metres), logits +-1."""
+    clamp both cut some beams), scales around softplus(scale_bias) (-3: 0.05, a few metres; the
+    truncated configs' -1: 0.3, wide enough that a good share of a component's mass lies outside
+    [0, 1]), logits +-1."""
     start(model, gen)
     if components == 0:
         return
@@ -147,7 +162,7 @@ def start_head(model, gen, components):
     with torch.no_grad():
         bn = model.bns[-1]
         bn.weight[:k], bn.bias[:k] = 0.3, 0.5
-        bn.weight[k:2 * k], bn.bias[k:2 * k] = 0.5, -3.0
+        bn.weight[k:2 * k], bn.bias[k:2 * k] = 0.5, scale_bias
         if k > 1:
             bn.weight[2 * k:], bn.bias[2 * k:] = 1.0, 0.0
 
@@ -164,7 +179,7 @@ def main():
         gen = torch.Generator().manual_seed(seed)
         torch.manual_seed(seed)
         base = build(skip, gamma, components).double()
-        start_head(base, gen, components)
+        start_head(base, gen, components, -1.0 if q == "truncated" else -3.0)
         xs, ys = zip(*(scenes(gen, BATCH, base.beams) for _ in range(STEPS)))
         if masked:
             ys = tuple(mask_labels(gen, y) for y in ys)

@@ -2,7 +2,8 @@
 """hallucinate-train / hallucinate-eval with the heads and losses beyond the paper's (tiny synthetic
 data). Fails (non-zero exit, a line per failure) when: a bad --head, --loss or --quantile, a loss the
 head cannot use, or an --init file of another model is not refused with one error line, its exit
-status and no output file; a mixture fine-tuned from a point model does not state its head and loss;
+status and no output file; a mixture fine-tuned from a point model, or one trained by truncated_nll,
+does not state its head and loss;
 --init without --head does not keep the file's head; hallucinate-eval does not print the NLL and calibration lines, or its --calibration CSV lacks the
 grid; a pinball model's evaluation does not give its level's calibration; tools/train/reliability.py
 does not draw the diagram."""
@@ -60,12 +61,16 @@ def main():
     run(common + ["--head", "laplace", "--out", out("laplace.safetensors")])
     run(common + ["--head", "mixture2", "--init", out("point.safetensors"), "--out", out("mixture.safetensors")])
     run(common + ["--loss", "pinball", "--quantile", "0.1", "--out", out("pinball.safetensors")])
+    run(common + ["--head", "mixture2", "--loss", "truncated_nll", "--out", out("truncated.safetensors")])
 
     # 1. The fine-tuned mixture states its head, its loss and where it started.
     _, meta = load_file(out("mixture.safetensors"))
     for key, want in (("head", "laplace_mixture"), ("components", "2"), ("loss", "nll"), ("init", out("point.safetensors"))):
         check(meta.get(key) == want, f"mixture metadata {key} = {meta.get(key)!r}, expected {want!r}")
     check("val_nll" in meta and "val_rmsle" in meta, f"mixture metadata lacks val_nll / val_rmsle: {sorted(meta)}")
+    _, tmeta = load_file(out("truncated.safetensors"))
+    check(tmeta.get("loss") == "truncated_nll" and "val_truncated_nll" in tmeta and "val_nll" not in tmeta,
+          f"truncated_nll mixture metadata: loss {tmeta.get('loss')!r}, keys {sorted(tmeta)}")
     _, pmeta = load_file(out("pinball.safetensors"))
     check(pmeta.get("loss") == "pinball" and float(pmeta.get("quantile", "nan")) == 0.1, f"pinball metadata {pmeta}")
     _, point_meta = load_file(out("point.safetensors"))
@@ -110,6 +115,7 @@ def main():
         (["--head", "gaussian"], 2, "--head must be"),
         (["--loss", "mse"], 2, "--loss must be"),
         (["--loss", "nll"], 2, "distributional head"),
+        (["--loss", "truncated_nll"], 2, "distributional head"),
         (["--head", "laplace", "--loss", "rmsle"], 2, "trains by nll"),
         (["--head", "mixture2", "--loss", "pinball", "--quantile", "0.1"], 2, "trains by nll"),
         (["--loss", "pinball"], 2, "needs --quantile"),

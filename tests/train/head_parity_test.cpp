@@ -1,7 +1,7 @@
 // The losses beyond RMSLE against PyTorch (goldens from python/make_head_train_goldens.py), with the
 // checks and tolerances of train_parity_test (parity.hpp): the Laplace and the 2-component mixture
-// heads by negative log-likelihood, and the point head by the pinball loss at two levels; each with a
-// label mask too.
+// heads by negative log-likelihood (nll, and truncated_nll: the belief conditioned on [0, 1]), the point
+// head by the pinball loss at two levels, and a label mask on three of them.
 #include "parity.hpp"
 
 namespace {
@@ -29,6 +29,12 @@ TEST_CASE("Laplace head, NLL: gradients and Adam steps match PyTorch") {
 TEST_CASE("mixture of 2 Laplace, NLL: gradients and Adam steps match PyTorch") {
   all_checks<LaplaceMixtureHead<2, std::ratio<2>>>("mixture2_add_g2", nll());
 }
+TEST_CASE("Laplace head, truncated NLL: gradients and Adam steps match PyTorch") {
+  all_checks<LaplaceHead<std::ratio<2>>>("truncated_laplace_add_g2", {train::LossKind::truncated_nll, 0.5});
+}
+TEST_CASE("mixture of 2 Laplace, truncated NLL: gradients and Adam steps match PyTorch") {
+  all_checks<LaplaceMixtureHead<2, std::ratio<2>>>("truncated_mixture2_add_g2", {train::LossKind::truncated_nll, 0.5});
+}
 TEST_CASE("point head, pinball at 0.2: gradients and Adam steps match PyTorch") {
   all_checks<std::ratio<2>>("pinball_add_g2_q0.2", pinball(0.2));
 }
@@ -50,6 +56,8 @@ TEST_CASE("the automatic loss is the head's own; a loss the head cannot use is r
   CHECK(train::resolve_loss<PointHead<>>({}).kind == train::LossKind::rmsle);
   CHECK(train::resolve_loss<LaplaceHead<>>({}).kind == train::LossKind::nll);
   CHECK_THROWS_AS(train::resolve_loss<PointHead<>>(nll()), std::invalid_argument);
+  CHECK_THROWS_AS(train::resolve_loss<PointHead<>>({train::LossKind::truncated_nll, 0.5}), std::invalid_argument);
+  CHECK(train::resolve_loss<LaplaceMixtureHead<2>>({train::LossKind::truncated_nll, 0.5}).kind == train::LossKind::truncated_nll);
   CHECK_THROWS_AS(train::resolve_loss<LaplaceHead<>>(pinball(0.5)), std::invalid_argument);
   CHECK_THROWS_AS(train::resolve_loss<LaplaceMixtureHead<2>>({train::LossKind::rmsle, 0.5}), std::invalid_argument);
   CHECK_THROWS_AS(train::resolve_loss<PointHead<>>(pinball(1.0)), std::invalid_argument);

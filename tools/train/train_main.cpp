@@ -19,19 +19,21 @@ const char* usage =
     "         [--epochs 2000] [--batch 32] [--lr 0.001] [--skip add|none] [--gamma 2|1/2|1|4]\n"
     "         [--noise 0.02 (metres, 0 = none)] [--no-flip] [--seed 0] [--threads 2] [--patience 0]\n"
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
-    "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|pinball] [--quantile Q]\n"
-    "         [--train-mask F] [--val-mask F] [--time-limit MINUTES] [--lr-schedule constant|cosine]\n"
-    "         [--lr-final 0] [--lr-hold 0]\n"
+    "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|truncated_nll|pinball]\n"
+    "         [--quantile Q] [--train-mask F] [--val-mask F] [--time-limit MINUTES]\n"
+    "         [--lr-schedule constant|cosine] [--lr-final 0] [--lr-hold 0]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
     "allowed; y: ground truth in metres) and DIR/{train,val}_mask.npy. A label mask (same shape, 1 = the\n"
     "beam has ground truth, 0 = it has none, e.g. a depth camera never saw it) keeps unlabelled beams out\n"
     "of the loss and the validation figures. With validation data OUT holds the best epoch by validation\n"
     "RMSLE; --patience P stops after P epochs without improvement. --resume continues from the checkpoint.\n"
-    "--head laplace|mixture2: a per-beam belief (skip add, gamma 2), trained by nll (the default there); the\n"
-    "point head trains by rmsle (default) or by pinball at level Q (its output: a range the truth is nearer\n"
-    "than with probability Q). Then the best epoch is the best validation nll or pinball. --init from a point\n"
-    "model starts a laplace/mixture2 model from it. mixture2_deep: the mixture on DeepMixtureSpec (five\n"
-    "levels, channels 16,32,64,128,256), trained from scratch. With --init and no --head, the head is the\n"
+    "--head laplace|mixture2: a per-beam belief (skip add, gamma 2), trained by nll (the default there: the\n"
+    "mixture's likelihood on the whole line) or truncated_nll (the deployed belief's: the mixture\n"
+    "conditioned on [0, max range]). The point head trains by rmsle (default) or by pinball at level Q\n"
+    "(its output: a range the truth is nearer than with probability Q). Then the best epoch is the best\n"
+    "validation loss of the same kind. --init from a point model starts a laplace/mixture2 model from\n"
+    "it. mixture2_deep: the mixture on DeepMixtureSpec (five levels, channels 16,32,64,128,256), trained\n"
+    "from scratch. With --init and no --head, the head is the\n"
     "file's (fine-tuning). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
     "expected to take as long as the last): a robot's training budget. --lr-schedule cosine: each epoch's\n"
     "rate falls from --lr towards --lr-final over --epochs (PyTorch's CosineAnnealingLR, T_max = epochs);\n"
@@ -330,10 +332,13 @@ int run(int argc, char** argv) {
   const std::string loss = a.get("--loss", point ? "rmsle" : "nll");
   if (loss == "rmsle") st.options.loss.kind = train::LossKind::rmsle;
   else if (loss == "nll") st.options.loss.kind = train::LossKind::nll;
+  else if (loss == "truncated_nll") st.options.loss.kind = train::LossKind::truncated_nll;
   else if (loss == "pinball") st.options.loss.kind = train::LossKind::pinball;
-  else throw Failure("--loss must be rmsle, nll or pinball, not '" + loss + "'", 2);
-  if (loss == "nll" && point) throw Failure("--loss nll needs a distributional head (--head laplace or mixture2)", 2);
-  if (loss != "nll" && !point) throw Failure("--loss " + loss + " is for the point head; a " + st.head + " head trains by nll", 2);
+  else throw Failure("--loss must be rmsle, nll, truncated_nll or pinball, not '" + loss + "'", 2);
+  const bool likelihood = train::is_likelihood(st.options.loss.kind);
+  if (likelihood && point) throw Failure("--loss " + loss + " needs a distributional head (--head laplace or mixture2)", 2);
+  if (!likelihood && !point)
+    throw Failure("--loss " + loss + " is for the point head; a " + st.head + " head trains by nll or truncated_nll", 2);
   if (loss == "pinball") {
     if (!a.has("--quantile")) throw Failure("--loss pinball needs --quantile Q (the level, in (0, 1))", 2);
     st.options.loss.quantile = a.number("--quantile", 0.5);

@@ -11,6 +11,8 @@
 #   TRAIN_STYLES (default "seen varied", the shipped model's): the styles of the benchmark-like scenes,
 #   one set of scenes per word (seen: the model shipped before this one; varied: docs/dataset.md).
 #   EXTRA_SPLITS="train_varied ...": more training splits of tables_passages.recipe.
+#   LOSS (default nll, the shipped model's): nll or truncated_nll (hallucinate-train --loss).
+#   SEED (default 3, the shipped model's): the trainer's seed.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "$1" && pwd)
@@ -37,8 +39,8 @@ for axis in ("x", "y"):
     np.save(f"{d}/train_all_{axis}.npy", np.concatenate(parts).astype(np.float32))
 EOF
 "$build/tools/train/hallucinate-train" --train-x "$data/train_all_x.npy" --train-y "$data/train_all_y.npy" \
-  --val-x "$data/val_x.npy" --val-y "$data/val_y.npy" --head mixture2_deep --loss nll --noise 0.02 --threads 1 \
-  --lr 0.001 --lr-schedule cosine --lr-final 0.00001 --seed 3 --epochs 20 --out "$work/model.safetensors" | tee "$work/train.log"
+  --val-x "$data/val_x.npy" --val-y "$data/val_y.npy" --head mixture2_deep --loss "${LOSS:-nll}" --noise 0.02 --threads 1 \
+  --lr 0.001 --lr-schedule cosine --lr-final 0.00001 --seed "${SEED:-3}" --epochs 20 --out "$work/model.safetensors" | tee "$work/train.log"
 "$build/tools/navbench/hallucinate-navbench" --no-default-models --seed 11 --per-family 10 \
   --weights "$work/model.safetensors" --name model --risk 0.05,0.1,0.2,0.3,0.5,0.6,0.7,0.8 \
   --csv "$work/validation.csv" > "$work/validation.md"

@@ -107,6 +107,7 @@ class Backprop {
   // rmsle; NaN for a mixture).
   double rmsle() const noexcept { return rmsle_; }
   const Loss& loss() const noexcept { return objective_; }
+  bool truncated() const noexcept { return objective_.kind == LossKind::truncated_nll; }
   // The last batch's labelled beams (batch * beams when no target was NaN).
   double labelled() const noexcept { return labelled_; }
 
@@ -370,7 +371,7 @@ class Backprop {
         head_inputs(w, b, r, h);
         T yhat;
         if constexpr (distribution) {
-          sum += static_cast<double>(beam_nll<head_type>(h, y, T(1), static_cast<T*>(nullptr)));
+          sum += static_cast<double>(beam_nll<head_type>(h, y, T(1), static_cast<T*>(nullptr), truncated()));
           // A single Laplace's median is its location; a mixture's takes a bisection per beam, which
           // would add half to an epoch: its RMSLE is left to validation (the deployed median).
           if constexpr (head_type::components > 1) continue;
@@ -409,7 +410,7 @@ class Backprop {
     head_inputs(w, b, r, h);
     const T unit = static_cast<T>(1.0 / labelled_);
     if constexpr (distribution) {
-      beam_nll<head_type>(h, y, unit, dh);
+      beam_nll<head_type>(h, y, unit, dh, truncated());
     } else {
       // PyTorch: ReLU passes where h > 0, clamp(max = 1) where its input <= 1.
       if (!(h[0] > T(0)) || h[0] > T(1)) {

@@ -130,13 +130,14 @@ Calibration over_samples(const std::vector<double>& levels, int threads, Work&& 
 }
 }  // namespace detail
 
-// A distributional head: NLL (loss_sum) and, for each level a, the beams whose truth y is nearer
-// than r_a. y < r_a is counted as F(y) < a (F the belief's CDF, increasing), one CDF per beam instead
-// of a quantile bisection per level; r_a is clamped to [0, 1], so a truth at the maximum range (y = 1)
-// is never nearer. train_calibration_test checks this count against hallucinate::quantile's r_a.
+// A distributional head: NLL (loss_sum; with truncated_nll, under the belief conditioned on [0, 1])
+// and, for each level a, the beams whose truth y is nearer than r_a. y < r_a is counted as F(y) < a (F
+// the belief's CDF, increasing), one CDF per beam instead of a quantile bisection per level; r_a is
+// clamped to [0, 1], so a truth at the maximum range (y = 1) is never nearer. train_calibration_test
+// checks this count against hallucinate::quantile's r_a.
 template <class S>
 Calibration evaluate_belief(const Network<S>& net, const Dataset<float>& data, const std::vector<double>& levels,
-                            double max_range, int threads = 2) {
+                            double max_range, int threads = 2, bool truncated_nll = false) {
   static_assert(is_distribution_head<typename S::head>, "evaluate_belief: a distributional head");
   const int beams = S::beams;
   return detail::over_samples(levels, threads, [&](int t, Calibration& c) {
@@ -150,7 +151,7 @@ Calibration evaluate_belief(const Network<S>& net, const Dataset<float>& data, c
         if (std::isnan(y[i])) continue;  // unlabelled
         const auto in = detail::groups_of(x[i], y[i], max_range);
         const double u = static_cast<double>(cumulative(*belief, i, y[i]));
-        c.loss_sum += belief_nll(*belief, i, static_cast<double>(y[i]));
+        c.loss_sum += belief_nll(*belief, i, static_cast<double>(y[i]), truncated_nll);
         for (int g = 0; g < beam_groups; ++g) {
           if (!in[g]) continue;
           ++c.beams[g];

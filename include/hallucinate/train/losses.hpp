@@ -6,8 +6,12 @@
 //   pinball  point head, level q: mean of q (y - yhat) where y >= yhat, (1 - q) (yhat - y) below; its
 //            minimiser is the q-quantile of the truth, so yhat is a range the truth is nearer than with
 //            probability q (the baseline for a distributional head's r_q)
-//   nll      distributional heads: mean negative log-likelihood of y under the belief,
+//   nll      distributional heads: mean negative log-likelihood of y under the mixture on the whole line,
 //            -log sum_k w_k exp(-|y - mu_k| / b_k) / (2 b_k)   (one Laplace: log(2b) + |y - mu| / b)
+//   truncated_nll  the same under the belief head.hpp deploys, the mixture conditioned on [0, 1]: the
+//            nll plus log Z, Z = sum_k w_k m_k, m_k = 1 - exp(-mu_k / b_k) / 2 - exp(-(1 - mu_k) / b_k) / 2
+//            the component's mass in [0, 1] (mu_k lies in [0, 1]). The nll rewards mass below 0 m that
+//            the deployed belief discards; this one does not.
 //
 // Channel formulas are head.hpp's: mu_k = clamp(v_k, 0, 1)^gamma, b_k = min_scale + softplus(v_{K+k}),
 // w = softmax(v_{2K..3K-1}). Derivatives follow PyTorch's conventions for the formulas as written in
@@ -24,7 +28,7 @@
 
 namespace hallucinate::train {
 
-enum class LossKind { automatic, rmsle, nll, pinball };
+enum class LossKind { automatic, rmsle, nll, pinball, truncated_nll };
 
 struct Loss {
   LossKind kind = LossKind::automatic;  // rmsle for the point head, nll for a distributional one
@@ -32,19 +36,27 @@ struct Loss {
 };
 
 inline const char* loss_name(LossKind k) noexcept {
-  return k == LossKind::rmsle ? "rmsle" : k == LossKind::nll ? "nll" : k == LossKind::pinball ? "pinball" : "automatic";
+  return k == LossKind::rmsle           ? "rmsle"
+         : k == LossKind::nll           ? "nll"
+         : k == LossKind::truncated_nll ? "truncated_nll"
+         : k == LossKind::pinball       ? "pinball"
+                                        : "automatic";
 }
+
+// The likelihood losses, which need a belief.
+inline bool is_likelihood(LossKind k) noexcept { return k == LossKind::nll || k == LossKind::truncated_nll; }
 
 // The loss a head trains with: `automatic` resolved, and a loss the head cannot use refused.
 template <class H>
 Loss resolve_loss(Loss loss) {
   constexpr bool distribution = is_distribution_head<H>;
   if (loss.kind == LossKind::automatic) loss.kind = distribution ? LossKind::nll : LossKind::rmsle;
-  if (distribution && loss.kind != LossKind::nll)
-    throw std::invalid_argument(std::string("hallucinate::train: a ") + head_name(H::kind) + " head trains by nll, not " +
-                                loss_name(loss.kind));
-  if (!distribution && loss.kind == LossKind::nll)
-    throw std::invalid_argument("hallucinate::train: nll needs a distributional head (the point head has no belief)");
+  if (distribution && !is_likelihood(loss.kind))
+    throw std::invalid_argument(std::string("hallucinate::train: a ") + head_name(H::kind) +
+                                " head trains by nll or truncated_nll, not " + loss_name(loss.kind));
+  if (!distribution && is_likelihood(loss.kind))
+    throw std::invalid_argument(std::string("hallucinate::train: ") + loss_name(loss.kind) +
+                                " needs a distributional head (the point head has no belief)");
   if (loss.kind == LossKind::pinball && !(loss.quantile > 0.0 && loss.quantile < 1.0))
     throw std::invalid_argument("hallucinate::train: the pinball level must lie in (0, 1)");
   return loss;
@@ -76,9 +88,10 @@ inline T pinball(T y, T yhat, T q, T* dyhat) noexcept {
 }
 
 // One beam's NLL from its raw channels h[0 .. 3K) (H::channels of them); with dh, writes
-// d NLL / d h[c] times `unit` (the mean's 1 / (batch * beams)) for every channel.
+// d NLL / d h[c] times `unit` (the mean's 1 / (batch * beams)) for every channel. `truncated`: the
+// belief conditioned on [0, 1] (LossKind::truncated_nll).
 template <class H, class T>
-inline T beam_nll(const T* h, T y, T unit, T* dh) noexcept {
+inline T beam_nll(const T* h, T y, T unit, T* dh, bool truncated = false) noexcept {
   static_assert(is_distribution_head<H>, "beam_nll: a distributional head");
   constexpr int K = H::components;
   T mu[K], b[K], logw[K], a[K], c[K];
@@ -106,34 +119,57 @@ inline T beam_nll(const T* h, T y, T unit, T* dh) noexcept {
   }
   T total = T(0);
   for (int k = 0; k < K; ++k) total += std::exp(a[k] - top);
-  const T loss = -(top + std::log(total));
+  T loss = -(top + std::log(total));
+  // The conditioning: each component's mass in [0, 1] and its derivatives (expm1 keeps a wide
+  // component's small mass exact).
+  T mass[K], below[K], above[K], z = T(0);
+  if (truncated) {
+    for (int k = 0; k < K; ++k) {
+      below[k] = std::exp(-mu[k] / b[k]);         // 2 x the mass below 0
+      above[k] = std::exp(-(T(1) - mu[k]) / b[k]);  // 2 x the mass above 1
+      mass[k] = T(-0.5) * (std::expm1(-mu[k] / b[k]) + std::expm1(-(T(1) - mu[k]) / b[k]));
+      z += std::exp(logw[k]) * mass[k];
+    }
+    loss += std::log(z);
+  }
   if (dh) {
     for (int k = 0; k < K; ++k) {
       const T r = K > 1 ? std::exp(a[k] - top) / total : T(1);  // the component's responsibility
       const T d = y - mu[k];
       const T passes = h[k] > T(0) && !(h[k] > T(1)) ? T(1) : T(0);
-      const T dmu = -r * detail::sign(d) / b[k];
+      T dmu = -r * detail::sign(d) / b[k];
+      T db = r * (T(1) / b[k] - std::fabs(d) / (b[k] * b[k]));
+      T dlogit = std::exp(logw[k]) - r;
+      if (truncated) {  // d log Z: the component's share of Z times its mass's derivatives
+        const T share = std::exp(logw[k]) / z;
+        dmu += share * T(0.5) * (below[k] - above[k]) / b[k];
+        db -= share * T(0.5) * (above[k] * (T(1) - mu[k]) + below[k] * mu[k]) / (b[k] * b[k]);
+        dlogit += std::exp(logw[k]) * (mass[k] / z - T(1));
+      }
       dh[k] = passes != T(0) ? unit * dmu * gamma_slope<typename H::gamma>(h[k]) : T(0);
-      const T db = r * (T(1) / b[k] - std::fabs(d) / (b[k] * b[k]));
       dh[K + k] = unit * db * detail::sigmoid(h[K + k]);
-      if constexpr (K > 1) dh[2 * K + k] = unit * (std::exp(logw[k]) - r);
+      if constexpr (K > 1) dh[2 * K + k] = unit * dlogit;
     }
   }
   return loss;
 }
 
-// The NLL of y under a decoded belief (head.hpp's Belief, beam i): the evaluator's figure.
+// The NLL of y under a decoded belief (head.hpp's Belief, beam i): the evaluator's figure; `truncated`:
+// under the mixture conditioned on [0, upper], as LossKind::truncated_nll.
 template <class T, int K, int N>
-inline double belief_nll(const Belief<T, K, N>& bel, int i, double y) noexcept {
-  double a[K], top = 0.0;
+inline double belief_nll(const Belief<T, K, N>& bel, int i, double y, bool truncated = false) noexcept {
+  double a[K], top = 0.0, z = 0.0;
+  const double upper = bel.upper;
   for (int k = 0; k < K; ++k) {
     const double b = bel.scale[k][i], w = bel.weight[k][i];
-    a[k] = std::log(w) - std::log(2.0 * b) - std::fabs(y - double(bel.location[k][i])) / b;
+    const double mu = bel.location[k][i];
+    a[k] = std::log(w) - std::log(2.0 * b) - std::fabs(y - mu) / b;
     top = k == 0 || a[k] > top ? a[k] : top;
+    z += w * -0.5 * (std::expm1(-mu / b) + std::expm1(-(upper - mu) / b));
   }
   double total = 0.0;
   for (int k = 0; k < K; ++k) total += std::exp(a[k] - top);
-  return -(top + std::log(total));
+  return -(top + std::log(total)) + (truncated ? std::log(z) : 0.0);
 }
 
 }  // namespace hallucinate::train

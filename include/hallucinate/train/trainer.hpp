@@ -101,7 +101,7 @@ class Trainer {
   }
 
   // The validation figures; Score::loss is the trained loss's (by which the best epoch is chosen):
-  // the RMSLE itself, the NLL or the pinball loss, mean over the beams.
+  // the RMSLE itself, the NLL (truncated or not, as trained) or the pinball loss, mean over the beams.
   Score validate(const Dataset<T>& val, double max_range) const {
     auto net = std::make_unique<Network<S>>();
     const Status s = deployed(*net, max_range);
@@ -109,7 +109,7 @@ class Trainer {
     Score score = evaluate(*net, val, options_.threads);
     const Loss& loss = backprop_.loss();
     if constexpr (is_distribution_head<typename S::head>) {
-      score.loss = evaluate_belief(*net, val, {}, max_range, options_.threads).mean_loss();
+      score.loss = evaluate_belief(*net, val, {}, max_range, options_.threads, loss.kind == LossKind::truncated_nll).mean_loss();
     } else {
       score.loss = loss.kind == LossKind::pinball ? evaluate_point(*net, val, loss.quantile, max_range, options_.threads).mean_loss()
                                                   : score.rmsle;
