@@ -23,6 +23,16 @@ if(TARGET hallucinate-navbench)
            COMMAND hallucinate-navbench --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors --risk 0.1,1.5)
   set_tests_properties(navbench_bad_risk PROPERTIES
     PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --risk '1.5' is not a probability in \\[0.001, 0.999\\]\n$")
+  add_test(NAME navbench_risk_not_a_number
+           COMMAND hallucinate-navbench --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors --risk 0.2x)
+  set_tests_properties(navbench_risk_not_a_number PROPERTIES
+    PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --risk '0.2x' is not a probability in \\[0.001, 0.999\\]\n$")
+  # --laser-range: a number of metres the simulated laser can have, nothing after it.
+  foreach(_bad 5.6m nan 0.4 31)
+    add_test(NAME navbench_bad_laser_range_${_bad} COMMAND hallucinate-navbench --laser-range ${_bad})
+    set_tests_properties(navbench_bad_laser_range_${_bad} PROPERTIES
+      PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --laser-range '${_bad}' is not a range in metres in \\[0.5, 30\\]\n$")
+  endforeach()
 endif()
 # The real-geometry test's casting (tools/navbench/real_geometry.py) on a synthetic cloud.
 add_test(NAME navbench_real_geometry_test COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/real_geometry_test.py)

@@ -3,7 +3,9 @@
 // prints the collision and false-block rates, the near misses and near phantoms, and the RMSLE of
 // every row, per scan geometry and for the seen and the held-out styles (docs/navigation.md).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -52,6 +54,13 @@ const char* usage =
     "--laser-range R: the same scenarios scanned by a laser that reaches R metres (default: the S300's\n"
     "30 m): beyond R no return, as a 5.6 m or 10 m laser reports an open door or a far wall; the truth\n"
     "and the planner's verdicts on it are unchanged.\n";
+
+// The whole of `text` as a number; NaN when it is empty or has more after the number.
+double real_of(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return text.empty() || *end != '\0' ? NAN : v;
+}
 
 std::string pct(int num, int den) {
   if (den == 0) return "-";
@@ -378,9 +387,8 @@ int run(int argc, char** argv) {
       while (at <= list.size()) {
         const std::size_t comma = std::min(list.find(',', at), list.size());
         const std::string one = list.substr(at, comma - at);
-        char* end = nullptr;
-        const double r = std::strtod(one.c_str(), &end);
-        if (one.empty() || *end != '\0' || !(r >= 0.001 && r <= 0.999))
+        const double r = real_of(one);
+        if (!(r >= 0.001 && r <= 0.999))
           throw std::runtime_error("--risk '" + one + "' is not a probability in [0.001, 0.999]");
         models.back().risks.push_back(static_cast<float>(r));
         at = comma + 1;
@@ -411,9 +419,8 @@ int run(int argc, char** argv) {
       pair_sets.push_back(value("DIR/SPLIT"));
     } else if (a == "--laser-range") {
       const std::string v = value("a range in metres");
-      char* end = nullptr;
-      laser_range = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(laser_range >= 0.5 && laser_range <= benchmark_laser(126).max_range))
+      laser_range = real_of(v);
+      if (!(laser_range >= 0.5 && laser_range <= benchmark_laser(126).max_range))
         throw std::runtime_error("--laser-range '" + v + "' is not a range in metres in [0.5, " +
                                  std::to_string(static_cast<int>(benchmark_laser(126).max_range)) + "]");
     } else {
