@@ -3,10 +3,10 @@
 data). Fails (non-zero exit, a line per failure) when: a bad --head, --loss or --quantile, a loss the
 head cannot use, or an --init file of another model is not refused with one error line, its exit
 status and no output file; a mixture fine-tuned from a point model, or one trained by truncated_nll,
-does not state its head and loss;
---init without --head does not keep the file's head; hallucinate-eval does not print the NLL and calibration lines, or its --calibration CSV lacks the
-grid; a pinball model's evaluation does not give its level's calibration; tools/train/reliability.py
-does not draw the diagram."""
+does not state its head and loss; --init without --head does not keep the file's head;
+hallucinate-eval does not print the NLL and calibration lines, or not the likelihood the model was
+validated by, or its --calibration CSV lacks the grid; a pinball model's evaluation does not give its
+level's calibration; tools/train/reliability.py does not draw the diagram."""
 import argparse
 import csv
 import os
@@ -71,6 +71,16 @@ def main():
     _, tmeta = load_file(out("truncated.safetensors"))
     check(tmeta.get("loss") == "truncated_nll" and "val_truncated_nll" in tmeta and "val_nll" not in tmeta,
           f"truncated_nll mixture metadata: loss {tmeta.get('loss')!r}, keys {sorted(tmeta)}")
+    # hallucinate-eval's likelihood is the one the model was validated by: on the validation split it
+    # gives the file's val_nll / val_truncated_nll.
+    for name, key in (("mixture", "val_nll"), ("truncated", "val_truncated_nll")):
+        p = run([a.eval, "--weights", out(name + ".safetensors"), "--data", data, "--split", "val"])
+        words = p.stdout.split()
+        label = key[len("val_"):]
+        _, m = load_file(out(name + ".safetensors"))
+        got = float(words[words.index(label) + 1]) if label in words else float("nan")
+        check(abs(got - float(m.get(key, "nan"))) <= 1e-5 * max(1.0, abs(got)),
+              f"{name}: hallucinate-eval {label} {got} on the validation split, the file's {key} {m.get(key)}")
     _, pmeta = load_file(out("pinball.safetensors"))
     check(pmeta.get("loss") == "pinball" and float(pmeta.get("quantile", "nan")) == 0.1, f"pinball metadata {pmeta}")
     _, point_meta = load_file(out("point.safetensors"))

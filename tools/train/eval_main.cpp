@@ -23,7 +23,8 @@ const char* usage =
     "--data DIR reads DIR/NAME_{x,y}.npy for each --split (default: test), and DIR/NAME_mask.npy if there\n"
     "is one (a label mask: only beams marked 1 are scored). One line per split:\n"
     "  split NAME samples N rmsle R baseline_rmsle B\n"
-    "a laplace/mixture model adds ' nll L' (R: its median's) and lines\n"
+    "a laplace/mixture model adds ' nll L' (R: its median's; a model trained by truncated_nll adds\n"
+    "' truncated_nll L' instead, the likelihood of the deployed belief it was validated by) and lines\n"
     "  calibration NAME a A all F hidden F near_hidden F      (a in 0.01 0.05 0.1 0.5)\n"
     "  calibration NAME beams all N hidden N near_hidden N\n"
     "F: the fraction of beams whose truth is nearer than r_a (hidden: the laser reads > 0.2 m beyond the\n"
@@ -84,6 +85,7 @@ int run(int argc, char** argv) {
   }
   const std::string head = cli::head_option_of(meta(view, "head", ""), meta(view, "components", ""), meta(view, "channels", ""));
   const bool pinball = meta(view, "loss", "") == "pinball";
+  const bool truncated = meta(view, "loss", "") == "truncated_nll";
   double q = NAN;
   if (pinball) {
     char* end = nullptr;
@@ -123,8 +125,8 @@ int run(int argc, char** argv) {
       std::printf("split %s samples %d rmsle %.6f baseline_rmsle %.6f", name.c_str(), sc.samples, sc.rmsle, sc.baseline);
       if constexpr (is_distribution_head<typename S::head>) {
         const auto grid = train::calibration_grid();
-        const train::Calibration c = train::evaluate_belief(*net, d, grid, max_range, threads);
-        std::printf(" nll %.6f\n", c.mean_loss());
+        const train::Calibration c = train::evaluate_belief(*net, d, grid, max_range, threads, truncated);
+        std::printf(" %s %.6f\n", truncated ? "truncated_nll" : "nll", c.mean_loss());
         for (std::size_t j = 0; j < grid.size(); ++j) {
           const int percent = static_cast<int>(std::lround(grid[j] * 100));
           if (percent == 1 || percent == 5 || percent == 10 || percent == 50) print_level(name, grid[j], c, j);

@@ -10,8 +10,9 @@
 //            -log sum_k w_k exp(-|y - mu_k| / b_k) / (2 b_k)   (one Laplace: log(2b) + |y - mu| / b)
 //   truncated_nll  the same under the belief head.hpp deploys, the mixture conditioned on [0, 1]: the
 //            nll plus log Z, Z = sum_k w_k m_k, m_k = 1 - exp(-mu_k / b_k) / 2 - exp(-(1 - mu_k) / b_k) / 2
-//            the component's mass in [0, 1] (mu_k lies in [0, 1]). The nll rewards mass below 0 m that
-//            the deployed belief discards; this one does not.
+//            the component's mass in [0, 1] (mu_k lies in [0, 1]). The nll charges for mass outside
+//            [0, 1] (it lowers the density inside); the deployed belief renormalises it away, so its
+//            quantiles are not the ones the nll fitted. This one fits those.
 //
 // Channel formulas are head.hpp's: mu_k = clamp(v_k, 0, 1)^gamma, b_k = min_scale + softplus(v_{K+k}),
 // w = softmax(v_{2K..3K-1}). Derivatives follow PyTorch's conventions for the formulas as written in
@@ -165,7 +166,7 @@ inline double belief_nll(const Belief<T, K, N>& bel, int i, double y, bool trunc
     const double mu = bel.location[k][i];
     a[k] = std::log(w) - std::log(2.0 * b) - std::fabs(y - mu) / b;
     top = k == 0 || a[k] > top ? a[k] : top;
-    z += w * -0.5 * (std::expm1(-mu / b) + std::expm1(-(upper - mu) / b));
+    if (truncated) z += w * -0.5 * (std::expm1(-mu / b) + std::expm1(-(upper - mu) / b));
   }
   double total = 0.0;
   for (int k = 0; k < K; ++k) total += std::exp(a[k] - top);
