@@ -98,12 +98,14 @@ def main():
           " near_hidden " + lines[5].split()[8], f"beam count line {lines[-1] if lines else ''!r}")
     with open(out("mixture.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
-    check(len(rows) == 99 and [float(r["a"]) for r in rows] == [j / 100 for j in range(1, 100)], "CSV grid is not 0.01 .. 0.99")
+    grid = [j / 1000 for j in range(1, 10)] + [j / 100 for j in range(1, 100)]
+    check([float(r["a"]) for r in rows] == grid, "CSV grid is not 0.001 .. 0.009, 0.01 .. 0.99")
     fractions = [float(r["all"]) for r in rows]
     check(all(0 <= v <= 1 for v in fractions) and fractions == sorted(fractions), "CSV fractions are not non-decreasing in a")
     if len(lines) == 6:
         printed = float(lines[2].split()[5])
-        check(abs(printed - fractions[4]) <= 1e-4, f"printed fraction at 0.05 {printed} vs CSV {fractions[4]}")
+        at = grid.index(0.05)
+        check(abs(printed - fractions[at]) <= 1e-4, f"printed fraction at 0.05 {printed} vs CSV {fractions[at]}")
     p = run(["/usr/bin/python3", RELIABILITY, "--split", "test", "--out", out("diagram.svg"), out("mixture.csv")])
     check(os.path.exists(out("diagram.svg")) and "<svg" in open(out("diagram.svg")).read(), "no reliability SVG")
 

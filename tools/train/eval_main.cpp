@@ -29,8 +29,9 @@ const char* usage =
     "  calibration NAME beams all N hidden N near_hidden N\n"
     "F: the fraction of beams whose truth is nearer than r_a (hidden: the laser reads > 0.2 m beyond the\n"
     "truth; near_hidden: and the truth is within 1.5 m). A pinball model adds ' pinball P quantile Q' and\n"
-    "the calibration of its level Q. --calibration FILE.csv: every split's fractions for a = 0.01 .. 0.99\n"
-    "(a pinball model: its level; an rmsle model: a = nan), for tools/train/reliability.py.\n";
+    "the calibration of its level Q. --calibration FILE.csv: every split's fractions for a = 0.001 ..\n"
+    "0.009 and 0.01 .. 0.99 (a pinball model: its level; an rmsle model: a = nan), for\n"
+    "tools/train/reliability.py and tools/train/recalibration_study.py.\n";
 
 std::string meta(const io::SafetensorsView& f, const char* key, const std::string& fallback) {
   char buf[256];
@@ -97,7 +98,7 @@ int run(int argc, char** argv) {
   std::string csv = "split,a,all,hidden,near_hidden,beams_all,beams_hidden,beams_near_hidden\n";
   auto csv_row = [&](const std::string& name, double level, const train::Calibration& c, std::size_t j) {
     char b[256];
-    std::snprintf(b, sizeof b, "%s,%.2f,%.6f,%.6f,%.6f,%lld,%lld,%lld\n", name.c_str(), level, c.fraction(0, j), c.fraction(1, j),
+    std::snprintf(b, sizeof b, "%s,%g,%.6f,%.6f,%.6f,%lld,%lld,%lld\n", name.c_str(), level, c.fraction(0, j), c.fraction(1, j),
                   c.fraction(2, j), c.beams[0], c.beams[1], c.beams[2]);
     csv += b;
   };
@@ -128,8 +129,8 @@ int run(int argc, char** argv) {
         const train::Calibration c = train::evaluate_belief(*net, d, grid, max_range, threads, truncated);
         std::printf(" %s %.6f\n", truncated ? "truncated_nll" : "nll", c.mean_loss());
         for (std::size_t j = 0; j < grid.size(); ++j) {
-          const int percent = static_cast<int>(std::lround(grid[j] * 100));
-          if (percent == 1 || percent == 5 || percent == 10 || percent == 50) print_level(name, grid[j], c, j);
+          for (const double printed : {0.01, 0.05, 0.1, 0.5})
+            if (grid[j] == printed) print_level(name, grid[j], c, j);
           csv_row(name, grid[j], c, j);
         }
         print_beams(name, c);

@@ -5,8 +5,9 @@ A distributional model's range r_a is too far when more than a of the truths lie
 fitted on validation data, asked level a -> the model level m whose validation coverage is a, would
 fix that on data like the validation scenes; this measures how much of it carries over to other
 splits, before anyone builds the map into the library. Inputs are hallucinate-eval --calibration
-CSVs (every split's coverage at the model levels 0.01 .. 0.99). A model level below the grid's first
-(0.01) cannot be read off the CSVs: such rows say so instead of guessing.
+CSVs (every split's coverage at the model levels 0.001 .. 0.009 and 0.01 .. 0.99; before session 13
+from 0.01 only). A model level below the grid's first cannot be read off the CSVs: such rows say so
+instead of guessing.
 
   usage: recalibration_study.py --fit VAL.csv [--fit-split val] OTHER.csv ...
 """

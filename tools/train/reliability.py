@@ -2,7 +2,7 @@
 """Reliability diagram (SVG) from hallucinate-eval --calibration CSV files: for one split, the observed
 fraction of beams whose truth is nearer than r_a against the nominal level a, over all beams, the
 hidden-obstacle beams and the near hidden ones (definitions: docs/training.md), with the diagonal and a
-band of +-2 points. A distributional model is a curve over a = 0.01 .. 0.99; a pinball point model one
+band of +-2 points. A distributional model is a curve over a = 0.001 .. 0.99; a pinball point model one
 marker per group at its level; an RMSLE point model (a = nan) is left out.
 
     /usr/bin/python3 tools/train/reliability.py --split test --out diagram.svg A.csv [B.csv ...] [--label A --label B]

@@ -104,9 +104,11 @@ struct Calibration {
   }
 };
 
-// The levels 0.01, 0.02, ..., 0.99.
+// The levels 0.001, 0.002, ..., 0.009, then 0.01, 0.02, ..., 0.99: the finer start lets a
+// recalibration read which model level covers 1 % (tools/train/recalibration_study.py).
 inline std::vector<double> calibration_grid() {
   std::vector<double> a;
+  for (int j = 1; j <= 9; ++j) a.push_back(j / 1000.0);
   for (int j = 1; j <= 99; ++j) a.push_back(j / 100.0);
   return a;
 }
