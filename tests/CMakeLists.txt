@@ -76,6 +76,8 @@ endif()
 # Their outputs in range for any last-layer values, risk levels and input bits.
 hallucinate_test(head_range_test core/head_range_test.cpp)
 hallucinate_test(loader_test core/loader_test.cpp)
+# The map from an asked risk level to the belief's own (risk_calibration.hpp).
+hallucinate_test(risk_calibration_test core/risk_calibration_test.cpp)
 # fp16 and int8 weights against PyTorch's dequantised model (python/make_quant_goldens.py), on every
 # dispatched instruction set this CPU has, and on the plain reference kernel alone.
 hallucinate_test(quant_parity_test core/quant_parity_test.cpp)

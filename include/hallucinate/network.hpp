@@ -15,6 +15,7 @@
 #include "layers/conv_layer.hpp"
 #include "layers/guard.hpp"
 #include "layers/isa.hpp"
+#include "risk_calibration.hpp"
 #include "scan_traits.hpp"
 #include "spec.hpp"
 
@@ -98,8 +99,9 @@ class Network {
   }
 
   // A distributional head's whole belief: scaled (infer_belief) or in metres (hallucinate_belief).
-  // infer and hallucinate above give its median; hallucinate_at_risk the range r_a with
-  // P(true range < r_a) = a (head.hpp's quantile).
+  // infer and hallucinate above give its own median (the PyTorch model's); hallucinate_at_risk the
+  // range r_a with P(true range < r_a) = a: head.hpp's quantile at the level risk_calibration() maps a
+  // to (the level itself when the weights carry no calibration).
   void infer_belief(const scalar* scaled_in, Belief& belief, Workspace& ws) const noexcept {
     static_assert(distribution, "hallucinate: infer_belief needs a distributional head (head.hpp)");
     forward(scaled_in, scalar(1), ws);
@@ -113,7 +115,7 @@ class Network {
   void hallucinate_at_risk(const scalar* ranges, scalar risk, scalar* hallucinated, Workspace& ws) const noexcept {
     static_assert(distribution, "hallucinate: hallucinate_at_risk needs a distributional head (head.hpp)");
     hallucinate_belief(ranges, ws.belief_, ws);
-    quantile(ws.belief_, risk, hallucinated);
+    quantile(ws.belief_, risk_calibration_.model_level(risk), hallucinated);
   }
 
   // Split over several threads: infer_part in split.hpp.
@@ -131,6 +133,9 @@ class Network {
 
   // The range s that scales metres to [0, 1] (30 m for the paper's S300 lasers).
   scalar max_range() const noexcept { return max_range_; }
+  // The weights' map from an asked risk level to their belief's own (risk_calibration.hpp; the
+  // identity unless the file carries metadata risk_calibration).
+  const RiskCalibration<scalar>& risk_calibration() const noexcept { return risk_calibration_; }
   // False until a loader has filled this network; an unloaded network outputs zeros.
   bool loaded() const noexcept { return loaded_; }
 
@@ -204,13 +209,15 @@ class Network {
   // A loaded network as a constant (NetworkWriter::constant, hallucinate-embed --network): where the
   // instruction set is the flags' own the whole object is a constant expression, so a const one lives
   // in read-only memory (a microcontroller's flash) and loading costs no RAM.
-  constexpr Network(const typename tuples::layers& layers, scalar max_range) noexcept
-      : layers_(layers), max_range_(max_range), loaded_(true),
+  constexpr Network(const typename tuples::layers& layers, scalar max_range,
+                    const RiskCalibration<scalar>& calibration) noexcept
+      : layers_(layers), max_range_(max_range), risk_calibration_(calibration), loaded_(true),
         isa_(HALLUCINATE_DISPATCH ? simd::chosen_isa() : simd::all_isas[0]) {}
 
   friend struct NetworkWriter;
   typename tuples::layers layers_{};
   scalar max_range_ = scalar(30);
+  RiskCalibration<scalar> risk_calibration_{};
   bool loaded_ = false;
   simd::Isa isa_ = simd::chosen_isa();
 };
@@ -225,6 +232,10 @@ struct NetworkWriter {
   template <class S>
   static void set_max_range(Network<S>& net, typename S::scalar s) noexcept { net.max_range_ = s; }
   template <class S>
+  static void set_risk_calibration(Network<S>& net, const RiskCalibration<typename S::scalar>& c) noexcept {
+    net.risk_calibration_ = c;
+  }
+  template <class S>
   static void set_loaded(Network<S>& net, bool loaded) noexcept { net.loaded_ = loaded; }
   // A loaded network from its folded layers (layer_type<0>, layer_type<1>, ...), as a constant
   // expression: `inline const Network<S> net = NetworkWriter::constant<S>(30.0f, layers...);` is
@@ -232,7 +243,14 @@ struct NetworkWriter {
   template <class S, class... L>
   static constexpr Network<S> constant(typename S::scalar max_range, const L&... layers) noexcept {
     static_assert(sizeof...(L) == S::layers, "hallucinate: NetworkWriter::constant takes every layer");
-    return Network<S>(typename Network<S>::tuples::layers(layers...), max_range);
+    return Network<S>(typename Network<S>::tuples::layers(layers...), max_range, RiskCalibration<typename S::scalar>{});
+  }
+  // The same with the weights' risk calibration (made, and so checked, by RiskCalibration::from_knots).
+  template <class S, class... L>
+  static constexpr Network<S> constant(typename S::scalar max_range, const RiskCalibration<typename S::scalar>& calibration,
+                                       const L&... layers) noexcept {
+    static_assert(sizeof...(L) == S::layers, "hallucinate: NetworkWriter::constant takes every layer");
+    return Network<S>(typename Network<S>::tuples::layers(layers...), max_range, calibration);
   }
 };
 
@@ -259,6 +277,7 @@ void copy_weights(const Network<From>& from, Network<To>& to) noexcept {
   static_assert(From::layers == To::layers, "hallucinate: copy_weights needs the same number of layers");
   detail::copy_layers(from, to, std::make_integer_sequence<int, From::layers>{});
   NetworkWriter::set_max_range(to, from.max_range());
+  NetworkWriter::set_risk_calibration(to, from.risk_calibration().template as<typename To::scalar>());
   NetworkWriter::set_loaded(to, from.loaded());
 }
 

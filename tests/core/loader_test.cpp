@@ -436,3 +436,57 @@ TEST_CASE("a quantised file's every bad tensor is one clear line, and the networ
   CHECK_FALSE(io::load_safetensors(with_value(b, "convs.4.weight_scale", 3, -0.5f).data(), b.size(), *net).ok());
   CHECK(net->layer<4>().weight.scale == before);
 }
+
+// A distributional file's risk calibration (risk_calibration.hpp): read into the network, checked
+// once, and every bad value one line that leaves the network as it was.
+TEST_CASE("metadata risk_calibration is read into the network; a bad one is one line and loads nothing") {
+  const Bytes mixture = golden_file("head_mixture2_authors_add_g2");
+  const std::string h = header_of(mixture);
+  auto with_calibration = [&](const std::string& value) {
+    return with_header(mixture, replace_once(h, "\"head\":\"laplace_mixture\"",
+                                             "\"head\":\"laplace_mixture\",\"risk_calibration\":\"" + value + "\""));
+  };
+  {
+    auto net = std::make_unique<Network<MixtureSpec>>();
+    REQUIRE(io::load_safetensors(mixture.data(), mixture.size(), *net).ok());
+    CHECK(net->risk_calibration().identity());
+    const Bytes b = with_calibration("0.01:0.004, 0.1:0.07,0.5:0.48");
+    const Status s = io::load_safetensors(b.data(), b.size(), *net);
+    REQUIRE_MESSAGE(s.ok(), s.message());
+    const auto& c = net->risk_calibration();
+    REQUIRE(c.knots() == 3);
+    CHECK(c.asked_knot(0) == 0.01);
+    CHECK(c.model_knot(0) == 0.004);
+    CHECK(c.asked_knot(2) == 0.5);
+    CHECK(c.model_knot(2) == 0.48);
+    CHECK(c.model_level(0.1f) == doctest::Approx(0.07f).epsilon(1e-6));
+  }
+  // 32 knots fit the metadata buffer; 33 are too many.
+  std::string many;
+  for (int j = 1; j <= 33; ++j) many += (j > 1 ? "," : "") + std::to_string(j / 40.0) + ":" + std::to_string(j / 41.0);
+  const std::string thirty_two = many.substr(0, many.rfind(','));
+  Status s = load<MixtureSpec>(with_calibration(thirty_two));
+  CHECK_MESSAGE(s.ok(), s.message());
+  expect(load<MixtureSpec>(with_calibration(many)), StatusCode::bad_metadata, {"risk_calibration", "32 pairs"});
+  expect(load<MixtureSpec>(with_calibration("0.1:0.2:0.3")), StatusCode::bad_metadata, {"risk_calibration", "asked:model"});
+  expect(load<MixtureSpec>(with_calibration("0.1:0.07,")), StatusCode::bad_metadata, {"risk_calibration"});
+  expect(load<MixtureSpec>(with_calibration("")), StatusCode::bad_metadata, {"risk_calibration"});
+  expect(load<MixtureSpec>(with_calibration("0.1:nan")), StatusCode::bad_metadata, {"risk_calibration"});
+  expect(load<MixtureSpec>(with_calibration("0.1:0.07,0.05:0.08")), StatusCode::bad_metadata, {"knot 1", "does not rise"});
+  expect(load<MixtureSpec>(with_calibration("0.1:0.07,0.2:0.07")), StatusCode::bad_metadata, {"knot 1", "does not rise"});
+  expect(load<MixtureSpec>(with_calibration("0.1:1")), StatusCode::bad_metadata, {"knot 0", "(0, 1)"});
+  expect(load<MixtureSpec>(with_calibration("0:0.1")), StatusCode::bad_metadata, {"knot 0", "(0, 1)"});
+  // A point head has no levels to map.
+  const Bytes point = good_file();
+  expect(load(with_header(point, replace_once(header_of(point), "\"gamma\":\"2\"",
+                                              "\"gamma\":\"2\",\"risk_calibration\":\"0.1:0.07\""))),
+         StatusCode::metadata_mismatch, {"risk_calibration", "point head"});
+  // A refused file leaves the loaded calibration as it was.
+  auto net = std::make_unique<Network<MixtureSpec>>();
+  const Bytes good = with_calibration("0.2:0.1");
+  REQUIRE(io::load_safetensors(good.data(), good.size(), *net).ok());
+  const Bytes bad = with_calibration("0.2:0.1,0.1:0.3");
+  CHECK_FALSE(io::load_safetensors(bad.data(), bad.size(), *net).ok());
+  CHECK(net->risk_calibration().knots() == 1);
+  CHECK(net->risk_calibration().model_knot(0) == 0.1);
+}

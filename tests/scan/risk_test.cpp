@@ -173,3 +173,56 @@ TEST_CASE("process() with a mixture head allocates nothing") {
   for (int i = 0; i < 3; ++i) rig.h->process(in.data(), out.data(), *rig.ws);
   CHECK(test::allocations.load() == before);
 }
+
+// Weights with a risk calibration (risk_calibration.hpp): asking for a fuses the belief's r at the
+// model level the map gives, and P(within) reads through the inverse map; calibrated_risk = false
+// gives the belief's own levels.
+TEST_CASE_TEMPLATE("a calibrated network: risk a fuses r at the mapped level, P(within) the inverse", S, LaplaceSpec,
+                   MixtureSpec) {
+  Rig<S> rig;
+  const double asked[] = {0.05, 0.2, 0.5}, model[] = {0.02, 0.12, 0.43};
+  RiskCalibration<float> c;
+  REQUIRE(RiskCalibration<float>::from_knots(asked, model, 3, c).ok());
+  NetworkWriter::set_risk_calibration(*rig.net, c);
+  const std::vector<float> in = scan_of(126, 21);
+  using Net = Network<S>;
+  auto ws = std::make_unique<typename Net::Workspace>();
+  auto belief = std::make_unique<typename Net::Belief>();
+  rig.net->hallucinate_belief(in.data(), *belief, *ws);
+  const float d = 4.0f;
+  std::array<float, 126> p_model{};
+  probability_within(*belief, d, p_model.data());
+  for (const float a : {0.05f, 0.1f, 0.5f}) {
+    CAPTURE(a);
+    // The mapped level, worked out from the knots: 0.05 -> 0.02, 0.1 between the first two knots, 0.5 -> 0.43.
+    const float m = a == 0.05f ? 0.02f : a == 0.5f ? 0.43f : float(0.02 + (0.1 - 0.05) / (0.2 - 0.05) * (0.12 - 0.02));
+    std::array<float, 126> at_m{}, at_a{};
+    quantile(*belief, m, at_m.data());
+    quantile(*belief, a, at_a.data());
+    for (const bool calibrated : {true, false}) {
+      CAPTURE(calibrated);
+      Options o;
+      o.fusion = Fusion::raw;
+      o.risk = a;
+      o.within_distance = d;
+      o.calibrated_risk = calibrated;
+      REQUIRE(rig.h->configure(window_laser(), o).ok());
+      std::vector<float> out(126);
+      rig.h->process(in.data(), out.data(), *rig.ws);
+      const auto& expected = calibrated ? at_m : at_a;
+      int moved = 0;
+      for (std::size_t k = 0; k < 126; ++k) {
+        CHECK(out[k] == doctest::Approx(expected[k]).epsilon(1e-5));
+        moved += std::fabs(at_m[k] - at_a[k]) > 1e-3f;
+        const float p = p_model[k];
+        const float asked_p = calibrated ? c.asked_level(p) : p;
+        CHECK(rig.ws->probability_within()[int(k)] == doctest::Approx(asked_p).epsilon(1e-5));
+      }
+      CHECK(moved > 0);  // the calibration changes the range
+    }
+    // The network's own hallucinate_at_risk reads a through the same map.
+    std::array<float, 126> direct{};
+    rig.net->hallucinate_at_risk(in.data(), a, direct.data(), *ws);
+    for (std::size_t k = 0; k < 126; ++k) CHECK(direct[k] == doctest::Approx(at_m[k]).epsilon(1e-5));
+  }
+}

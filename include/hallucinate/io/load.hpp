@@ -331,6 +331,7 @@ Status load_safetensors(const void* bytes, std::size_t size, Network<S>& net,
   // Commit: nothing below can fail.
   detail::fold_batchnorm<S>(found, settings.bn_eps, &net);
   NetworkWriter::set_max_range(net, static_cast<typename S::scalar>(settings.max_range));
+  NetworkWriter::set_risk_calibration(net, settings.risk_calibration.template as<typename S::scalar>());
   NetworkWriter::set_loaded(net, true);
   return Status::success();
 }

@@ -3,8 +3,9 @@
 // encoder_padding, decoder_padding, output_padding (lists, one per layer), skip ("add" | "none"),
 // gamma ("2", "1/2", "0.5"), head ("point" | "laplace" | "laplace_mixture", head.hpp), components
 // (a mixture's K), max_range (metres), bn_eps, crc32 (the integrity checksum, below), weight_storage
-// ("fp16" | "int8": the folded layers in that storage, io/load.hpp; absent: the PyTorch state_dict).
-// Other keys (provenance, ...) are free-form.
+// ("fp16" | "int8": the folded layers in that storage, io/load.hpp; absent: the PyTorch state_dict),
+// risk_calibration ("0.01:0.0036,0.05:0.0323,...": a distributional head's knots, asked level:model
+// level, risk_calibration.hpp). Other keys (provenance, default_risk, ...) are free-form.
 #pragma once
 
 #include <charconv>
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <string_view>
 
+#include "../risk_calibration.hpp"
 #include "../spec.hpp"
 #include "../status.hpp"
 #include "crc32.hpp"
@@ -43,6 +45,21 @@ inline bool parse_number(std::string_view text, double& v) noexcept {
   while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
   const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
   return r.ec == std::errc() && r.ptr == text.data() + text.size() && std::isfinite(v);
+}
+// "a:m,a:m,...": up to `capacity` pairs of numbers; false if the text is not that.
+inline bool parse_number_pairs(std::string_view text, double* first, double* second, int capacity, int& count) noexcept {
+  count = 0;
+  while (true) {
+    const std::size_t comma = text.find(',');
+    const std::string_view pair = text.substr(0, comma);
+    const std::size_t colon = pair.find(':');
+    if (colon == std::string_view::npos || count == capacity ||
+        !parse_number(pair.substr(0, colon), first[count]) || !parse_number(pair.substr(colon + 1), second[count]))
+      return false;
+    ++count;
+    if (comma == std::string_view::npos) return true;
+    text.remove_prefix(comma + 1);
+  }
 }
 // "2", "0.5", "1/2"
 inline bool parse_ratio(std::string_view text, double& v) noexcept {
@@ -151,13 +168,14 @@ inline Status seal_checksum(unsigned char* bytes, std::size_t size) noexcept {
 struct RuntimeSettings {
   double max_range = 30.0;
   double bn_eps = 1e-5;
+  RiskCalibration<double> risk_calibration;  // the identity unless the file gives knots
 };
 
 template <class S>
 Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) noexcept {
   // The checksum first: a damaged file is reported as damaged, not by whichever field the damage hit.
   if (Status c = verify_checksum(file); !c) return c;
-  char value[256];
+  char value[1024];  // a risk_calibration of 32 knots fits
   std::size_t length = 0;
   // A known key must appear at most once (readers differ on which duplicate wins) and fit the buffer
   // (a value cut short must not read as an absent key).
@@ -301,6 +319,23 @@ Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) no
   if (get("bn_eps")) {
     if (!detail::parse_number(text(), settings.bn_eps) || !(settings.bn_eps > 0))
       return Status::error(StatusCode::bad_metadata, "metadata 'bn_eps' = '%s' is not a positive number", value);
+  }
+  if (get("risk_calibration")) {
+    using T = typename S::scalar;
+    constexpr int capacity = RiskCalibration<T>::capacity;
+    if (!is_distribution_head<typename S::head>)
+      return Status::error(StatusCode::metadata_mismatch,
+                           "metadata 'risk_calibration' is given but a point head has no risk levels");
+    double asked[capacity], model[capacity];
+    int n = 0;
+    if (!detail::parse_number_pairs(text(), asked, model, capacity, n))
+      return Status::error(StatusCode::bad_metadata,
+                           "metadata 'risk_calibration' is not up to %d pairs 'asked:model' of numbers, comma-separated",
+                           capacity);
+    // Checked in the network's own scalar type, then kept in double.
+    RiskCalibration<T> in_scalar;
+    if (Status c = RiskCalibration<T>::from_knots(asked, model, n, in_scalar); !c) return c;
+    RiskCalibration<double>::from_knots(asked, model, n, settings.risk_calibration);
   }
   return bad;
 }

@@ -42,6 +42,9 @@ struct Options {
   float risk = 0.5f;            // a: the range fused is r_a, P(true range < r_a) = a (0.5 the median,
                                 // 0.05 conservative: the obstacle is nearer only 5 % of the time)
   float within_distance = 0.0f;  // [m] Workspace::probability_within() is P(obstacle nearer); 0: off
+  // Read risk, and give probability_within, through the weights' risk calibration
+  // (risk_calibration.hpp; the identity when the file has none). false: the belief's own levels.
+  bool calibrated_risk = true;
 };
 
 // What one process() call saw.
@@ -387,9 +390,12 @@ class Hallucinator {
                   "hallucinate: a distributional head runs on one core for now (SecondCore splits point heads)");
     auto& b = ws.belief_;
     net_->infer_belief(in, b.belief, ws.net_);
-    quantile(b.belief, scalar(options_.risk), range);
+    const RiskCalibration<scalar>& c = net_->risk_calibration();
+    const scalar a = scalar(options_.risk);
+    quantile(b.belief, options_.calibrated_risk ? c.model_level(a) : a, range);
     spread(b.belief, spread_out);
     probability_within(b.belief, scalar(options_.within_distance) / net_->max_range(), within);
+    if (options_.calibrated_risk) c.asked_levels(within, std::size_t(Net::beams));
   }
 
   template <class Cores>
