@@ -23,7 +23,7 @@ from fractions import Fraction
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from hallucinate_ref import heads, make_model, save_file  # noqa: E402
+from hallucinate_ref import heads, load_file, make_model, save_file  # noqa: E402
 from hallucinate_ref.model import SPECS, AutoEncoder  # noqa: E402
 from make_goldens import calibrate, scans  # noqa: E402
 
@@ -224,6 +224,11 @@ def main():
     write(args.out, "head_laplace_nometa", model, gen, metadata=False)
     model, gen = make("ring_head_mixture2", *CONFIGS["head_mixture2_authors_add_g2"], 360)
     write_ring(args.out, "ring_head_mixture2", model, gen)
+    # The 2-mixture's file with a risk calibration (include/hallucinate/risk_calibration.hpp), for
+    # hallucinate-embed --network: knots of the kind tools/train/fit_risk_calibration.py writes.
+    tensors, meta = load_file(os.path.join(args.out, "head_mixture2_authors_add_g2.safetensors"))
+    meta["risk_calibration"] = "0.01:0.0035501,0.05:0.032268,0.1:0.072671,0.5:0.48355,0.9:0.9105"
+    save_file(tensors, os.path.join(args.out, "head_mixture2_calibrated.safetensors"), meta)
     print(f"head goldens written to {args.out}")
 
 

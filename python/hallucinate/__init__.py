@@ -81,7 +81,9 @@ class Hallucinator(_CoreHallucinator):
       overlap (beams, -1: half a window); align_windows; ring (a 360 deg laser); ring_start [rad];
       unseen: 'no_return' | 'too_close'; horizon [m] (0: min(range_max, max_range));
       risk (distributional models: the level a of the fused range r_a, P(obstacle nearer) = a;
-      by default the model's default_risk, the file's chosen level, else 0.5, the median); within_distance [m] (for process_with_belief's probability).
+      by default the model's default_risk, the file's chosen level, else 0.5, the median); within_distance [m] (for process_with_belief's probability);
+      calibrated_risk (default True: risk, and the probability, read through the file's
+      risk_calibration, Model.risk_calibration; False: the belief's own levels).
 
     Raises ValueError for a geometry or option it cannot serve, with the C++ message (TypeError for
     a missing field or one of the wrong type).

@@ -25,7 +25,15 @@ if(TARGET hallucinate-embed)
       DEPENDS hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/stamp
       COMMENT "hallucinate-embed --network: ${_storage} golden weights -> header")
   endforeach()
-  hallucinate_test(embedded_network_test embed/embedded_network_test.cpp ${_hl_net_int8} ${_hl_net_fp16})
+  # --network of a mixture head whose file carries a risk calibration (risk_calibration.hpp).
+  set(_hl_net_calibrated ${CMAKE_CURRENT_BINARY_DIR}/embedded_calibrated_network.hpp)
+  add_custom_command(OUTPUT ${_hl_net_calibrated}
+    COMMAND hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/head_mixture2_calibrated.safetensors
+            ${_hl_net_calibrated} --name embedded_calibrated_network --network
+    DEPENDS hallucinate-embed ${HALLUCINATE_GOLDEN_DIR}/stamp
+    COMMENT "hallucinate-embed --network: calibrated mixture golden weights -> header")
+  hallucinate_test(embedded_network_test embed/embedded_network_test.cpp ${_hl_net_int8} ${_hl_net_fp16}
+                   ${_hl_net_calibrated})
   target_include_directories(embedded_network_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
   # The tool refuses what is not a weights file, and leaves no header behind.

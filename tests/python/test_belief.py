@@ -101,5 +101,78 @@ class Belief(unittest.TestCase):
         self.assertIn("needs a distributional head", err)
 
 
+
+CALIBRATED = "head_mixture2_calibrated.safetensors"  # the same weights with metadata risk_calibration
+
+
+@needs_build
+class CalibratedRisk(unittest.TestCase):
+    """A file with a risk calibration (include/hallucinate/risk_calibration.hpp): an asked level is
+    the belief's level the knots map it to, in Python, the CLI and with it turned off."""
+
+    def setUp(self):
+        self.plain, self.calibrated = golden(MIXTURE), golden(CALIBRATED)
+        if not os.path.exists(self.calibrated):
+            self.skipTest(f"{CALIBRATED} not generated")
+        from hallucinate_ref import load_file
+        _, meta = load_file(self.calibrated)
+        # The knots as the file states them, parsed here, not by the library.
+        self.knots = [tuple(float(v) for v in pair.split(":")) for pair in meta["risk_calibration"].split(",")]
+
+    def test_the_model_gives_its_knots_and_a_file_without_has_none(self):
+        got = hallucinate.load(self.calibrated).risk_calibration
+        self.assertEqual(len(got), len(self.knots))
+        for (a, m), (ga, gm) in zip(self.knots, got):
+            self.assertEqual((a, m), (ga, gm))
+        self.assertEqual(hallucinate.load(self.plain).risk_calibration, [])
+
+    def test_an_asked_knot_is_the_belief_level_it_maps_to_and_off_is_the_level_itself(self):
+        x = scans(3, 541, 8)
+        calibrated, plain = hallucinate.load(self.calibrated), hallucinate.load(self.plain)
+        centred = hallucinate.Hallucinator.centred
+        for asked, level in self.knots[1:3]:
+            with self.subTest(asked=asked):
+                h = centred(calibrated, 541, sanitising="authors_training", risk=asked)
+                self.assertTrue(h.calibrated_risk)
+                mapped = centred(plain, 541, sanitising="authors_training", risk=level).process(x)
+                self.assertTrue(same_bits(h.process(x), mapped))
+                self.assertFalse(same_bits(mapped, centred(plain, 541, sanitising="authors_training", risk=asked).process(x)))
+                off = centred(calibrated, 541, sanitising="authors_training", risk=asked, calibrated_risk=False)
+                self.assertFalse(off.calibrated_risk)
+                self.assertTrue(same_bits(off.process(x),
+                                          centred(plain, 541, sanitising="authors_training", risk=asked).process(x)))
+                # The CLI reads --risk the same way, and --uncalibrated-risk turns it off.
+                self.assertTrue(same_bits(cli_on_array(x, "--weights", self.calibrated, "--risk", str(asked)), mapped))
+                self.assertTrue(same_bits(cli_on_array(x, "--weights", self.calibrated, "--risk", str(asked),
+                                                       "--uncalibrated-risk"),
+                                          cli_on_array(x, "--weights", self.plain, "--risk", str(asked))))
+
+    def test_within_is_the_belief_probability_through_the_inverse_map(self):
+        # One window (126 beams at 0.5 deg): each window's probabilities are mapped before windows
+        # are blended, so only a single window's are the map of the plain file's.
+        x = scans(4, 126, 9)
+        d = 2.0
+        _, _, within, _ = hallucinate.Hallucinator.centred(
+            hallucinate.load(self.calibrated), 126, sanitising="authors_training", within_distance=d).process_with_belief(x)
+        _, _, own, _ = hallucinate.Hallucinator.centred(
+            hallucinate.load(self.plain), 126, sanitising="authors_training", within_distance=d).process_with_belief(x)
+        belief = [0.0] + [m for _, m in self.knots] + [1.0]
+        asked = [0.0] + [a for a, _ in self.knots] + [1.0]
+        expected = np.interp(own.astype(np.float64), belief, asked)
+        self.assertTrue(np.allclose(within, expected, rtol=0, atol=2e-6))
+        self.assertGreater(np.count_nonzero(np.abs(within - own) > 1e-3), own.size // 10)
+
+    def test_the_cli_says_which_level_it_read_and_refuses_the_flag_on_a_point_model(self):
+        with tempfile.TemporaryDirectory() as d:
+            src = os.path.join(d, "in.npy")
+            save_npy(src, scans(1, 541, 4))
+            status, _, err = run_cli("--weights", self.calibrated, "--risk", "0.05", "--verbose", "-o", os.path.join(d, "o.npy"), src)
+            self.assertEqual(status, 0, err)
+            self.assertIn(f"risk 0.05 (belief level {self.knots[1][1]:.4g}: the file's risk_calibration)", err)
+            status, _, err = run_cli("--weights", golden("authors_add_g2.safetensors"), "--uncalibrated-risk", src)
+            self.assertNotEqual(status, 0)
+            self.assertIn("--uncalibrated-risk needs a distributional head", err)
+
+
 if __name__ == "__main__":
     unittest.main()

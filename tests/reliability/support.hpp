@@ -37,11 +37,16 @@ bool same_layers(const Network<S>& a, const Network<S>& b, std::integer_sequence
 }
 }  // namespace detail
 
-// Every folded weight and bias, max_range and the loaded flag, compared bit for bit.
+// Every folded weight and bias, max_range, the risk calibration's knots and the loaded flag,
+// compared bit for bit.
 template <class S>
 bool same_network(const Network<S>& a, const Network<S>& b) {
   const auto ra = a.max_range(), rb = b.max_range();
-  return a.loaded() == b.loaded() && std::memcmp(&ra, &rb, sizeof ra) == 0 &&
+  const auto &ca = a.risk_calibration(), &cb = b.risk_calibration();
+  bool same_calibration = ca.knots() == cb.knots();
+  for (int j = 0; same_calibration && j < ca.knots(); ++j)
+    same_calibration = ca.asked_knot(j) == cb.asked_knot(j) && ca.model_knot(j) == cb.model_knot(j);
+  return a.loaded() == b.loaded() && std::memcmp(&ra, &rb, sizeof ra) == 0 && same_calibration &&
          detail::same_layers(a, b, std::make_integer_sequence<int, S::layers>{});
 }
 

@@ -24,6 +24,7 @@ inline void calls(const Net& net, const typename Net::Scan& in, typename Net::Sc
     net.hallucinate_at_risk(in.data(), 0.05f, out.data(), ws);
     net.infer_belief(in.data(), belief, ws);
     hl::probability_within(belief, 0.05f, spread.data());
+    net.risk_calibration().asked_levels(spread.data(), spread.size());  // as the scan front end reads P(within)
     hl::spread(belief, spread.data());
     hl::quantile(belief, 0.1f, out.data());
   } else {
@@ -57,9 +58,16 @@ inline void head_calls(const float* raw, typename Net::Belief& belief, float* ou
   hl::probability_within(belief, 1.5f, out);
   hl::spread(belief, out);
 }
+// A risk calibration on values of every kind (NaN, infinities, denormals, huge): its inverse map.
+template <class Net>
+inline void calibration_calls(const Net& net, float* values, std::size_t n) {
+  net.risk_calibration().asked_levels(values, n);
+}
 #define HALLUCINATE_RUN_ONCE_HEAD(Net)                                                                      \
-  __attribute__((noinline)) void run_once_head(const Net&, const float* raw, Net::Belief& belief, float* out) { \
+  __attribute__((noinline)) void run_once_head(const Net& net, const float* raw, Net::Belief& belief, float* out, \
+                                               float* values, std::size_t n) {                              \
     head_calls<Net>(raw, belief, out);                                                                      \
+    calibration_calls(net, values, n);                                                                      \
   }
 HALLUCINATE_RUN_ONCE_HEAD(LaplaceNet)
 HALLUCINATE_RUN_ONCE_HEAD(MixtureNet)
@@ -90,7 +98,7 @@ int run(const char* weights, const char* kind) {
     auto raw = std::make_unique<float[]>(n);
     for (std::size_t i = 0; i < n; ++i) raw[i] = value_of(kind, i, 100.0f * std::sin(0.37f * static_cast<float>(i)));
     auto head_out = std::make_unique<float[]>(std::size_t(Net::beams));
-    run_once_head(*net, raw.get(), *belief, head_out.get());
+    run_once_head(*net, raw.get(), *belief, head_out.get(), raw.get(), n);
   }
   for (float v : out)
     if (!(v >= 0.0f && v <= 1.0f)) return 3;  // the output contract, checked on every kind as well

@@ -11,7 +11,8 @@ foreach(_hl_head laplace mixture)
   if(_hl_head STREQUAL "laplace")
     set(_hl_head_weights head_laplace_authors_add_g2)
   else()
-    set(_hl_head_weights head_mixture2_authors_add_g2)
+    # with a risk calibration (risk_calibration.hpp): hallucinate_at_risk and asked_levels read through it
+    set(_hl_head_weights head_mixture2_calibrated)
   endif()
   add_test(NAME ${_hl_head}_head_instruction_count_is_data_independent
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/timing/instruction_count.sh $<TARGET_FILE:instruction_count>

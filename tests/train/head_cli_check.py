@@ -6,7 +6,10 @@ status and no output file; a mixture fine-tuned from a point model, or one train
 does not state its head and loss; --init without --head does not keep the file's head;
 hallucinate-eval does not print the NLL and calibration lines, or not the likelihood the model was
 validated by, or its --calibration CSV lacks the grid; a pinball model's evaluation does not give its
-level's calibration; tools/train/reliability.py does not draw the diagram."""
+level's calibration; tools/train/reliability.py does not draw the diagram; a risk calibration
+fitted by tools/train/fit_risk_calibration.py on the validation split does not give that split's
+coverage back at its knots through hallucinate-eval, or --uncalibrated does not undo it, or the fit
+does not refuse a point model."""
 import argparse
 import csv
 import os
@@ -23,6 +26,7 @@ from cli_check import scans  # noqa: E402
 from hallucinate_ref import load_file  # noqa: E402
 
 RELIABILITY = os.path.join(HERE, "..", "..", "tools", "train", "reliability.py")
+FIT = os.path.join(HERE, "..", "..", "tools", "train", "fit_risk_calibration.py")
 failures = []
 
 
@@ -108,6 +112,53 @@ def main():
         check(abs(printed - fractions[at]) <= 1e-4, f"printed fraction at 0.05 {printed} vs CSV {fractions[at]}")
     p = run(["/usr/bin/python3", RELIABILITY, "--split", "test", "--out", out("diagram.svg"), out("mixture.csv")])
     check(os.path.exists(out("diagram.svg")) and "<svg" in open(out("diagram.svg")).read(), "no reliability SVG")
+
+    # 2b. A risk calibration (include/hallucinate/risk_calibration.hpp) fitted on the validation split
+    # by tools/train/fit_risk_calibration.py: read back by hallucinate-eval, each asked knot's coverage
+    # on that split is a to within the step of the curve it was read off; --uncalibrated is the file
+    # without it.
+    run([a.eval, "--weights", out("mixture.safetensors"), "--data", data, "--split", "val", "--calibration",
+         out("val.csv")])
+    run(["/usr/bin/python3", FIT, "--csv", out("val.csv"), "--weights", out("mixture.safetensors"),
+         "--out", out("calibrated.safetensors")])
+    _, cmeta = load_file(out("calibrated.safetensors"))
+    knots = [tuple(float(v) for v in k.split(":")) for k in cmeta.get("risk_calibration", "").split(",") if k]
+    check(len(knots) >= 4 and all(b[0] > a_[0] and b[1] > a_[1] for a_, b in zip(knots, knots[1:])),
+          f"fitted knots {knots}")
+    with open(out("val.csv"), newline="") as f:
+        plain = list(csv.DictReader(f))
+    levels = [float(r["model_level"]) for r in plain]
+    coverage = [float(r["all"]) for r in plain]
+    check(levels == grid, "an uncalibrated file's model_level column is not its a")
+    run([a.eval, "--weights", out("calibrated.safetensors"), "--data", data, "--split", "val", "--calibration",
+         out("val_calibrated.csv")])
+    with open(out("val_calibrated.csv"), newline="") as f:
+        fitted = {float(r["a"]): r for r in csv.DictReader(f)}
+    for asked, level in knots:
+        r = fitted.get(asked)
+        if r is None:
+            check(False, f"asked knot {asked} is not on the CSV grid")
+            continue
+        check(abs(float(r["model_level"]) - level) <= 1e-6 * level + 1e-9,
+              f"asked {asked}: CSV model_level {r['model_level']}, knot {level}")
+        j = max(i for i, m in enumerate(levels) if m <= level)
+        step = coverage[min(j + 1, len(coverage) - 1)] - coverage[j]
+        check(abs(float(r["all"]) - asked) <= step + 1e-9,
+              f"asked {asked}: calibrated coverage {r['all']} on the split it was fitted on (curve step {step:.4f})")
+    run([a.eval, "--weights", out("calibrated.safetensors"), "--data", data, "--split", "val", "--calibration",
+         out("val_uncalibrated.csv"), "--uncalibrated"])
+    check(open(out("val_uncalibrated.csv")).read() == open(out("val.csv")).read(),
+          "--uncalibrated on the calibrated file differs from the file without the map")
+    # The fit refuses a point model, and a CSV without the split, with one line and no file.
+    run([a.eval, "--weights", out("point.safetensors"), "--data", data, "--split", "val", "--calibration",
+         out("point_val.csv")])
+    for args, words in ((["--csv", out("point_val.csv"), "--weights", out("point.safetensors")], "no curve"),
+                        (["--csv", out("val.csv"), "--split", "train", "--weights", out("mixture.safetensors")], "no split 'train'"),
+                        (["--csv", out("val.csv"), "--weights", out("point.safetensors")], "point head")):
+        target = out("refused.safetensors")
+        p = run(["/usr/bin/python3", FIT] + args + ["--out", target], expect=1)
+        check(words in p.stderr and p.stderr.count("\n") == 1 and not os.path.exists(target),
+              f"fit_risk_calibration.py {args}: {p.stderr!r}")
 
     # 3. A pinball model: its pinball loss and the calibration of its level.
     p = run([a.eval, "--weights", out("pinball.safetensors"), "--data", data, "--split", "test", "--calibration",

@@ -116,10 +116,11 @@ int main(int argc, char** argv) {
   options.fusion = o.raw ? scan::Fusion::raw : scan::Fusion::conservative;
   options.overlap = o.overlap;
   const bool distribution = model->shape().head != HeadKind::point;
-  if (!distribution && (o.risk || !o.spread.empty()))
-    return fail(std::string(o.risk ? "--risk" : "--spread") + " needs a distributional head; '" + weights +
-                "' is a point model (" + describe(model->shape()) + ")");
+  if (!distribution && (o.risk || !o.spread.empty() || o.uncalibrated_risk))
+    return fail(std::string(o.risk ? "--risk" : o.uncalibrated_risk ? "--uncalibrated-risk" : "--spread") +
+                " needs a distributional head; '" + weights + "' is a point model (" + describe(model->shape()) + ")");
   if (distribution) options.risk = o.risk ? static_cast<float>(*o.risk) : model->default_risk();
+  options.calibrated_risk = !o.uncalibrated_risk;
   if (const Status s = model->configure(geometry, options); !s)
     return fail(name + ": " + s.message());
 
@@ -150,9 +151,22 @@ int main(int argc, char** argv) {
     }
   }
   if (!files.commit(error)) return fail(error);
-  if (o.verbose)
-    std::fprintf(stderr, "hallucinate: %s: %d scan(s) of %d beams, model of %s, %s: %ld beams nearer than the laser\n", name.c_str(),
-                 table.scans(), table.beams, describe(model->shape()).c_str(), o.raw ? "raw" : "fused", closer);
+  if (o.verbose) {
+    std::string risk;
+    if (distribution) {
+      // The level asked for, and the belief's own level the weights' calibration reads it as.
+      const RiskCalibration<float> c = model->risk_calibration();
+      char b[160];
+      std::snprintf(b, sizeof b, ", risk %g (belief level %.4g: %s)", double(options.risk),
+                    double(options.calibrated_risk ? c.model_level(options.risk) : options.risk),
+                    c.identity() ? "the file has no risk_calibration"
+                    : options.calibrated_risk ? "the file's risk_calibration" : "--uncalibrated-risk");
+      risk = b;
+    }
+    std::fprintf(stderr, "hallucinate: %s: %d scan(s) of %d beams, model of %s%s, %s: %ld beams nearer than the laser\n",
+                 name.c_str(), table.scans(), table.beams, describe(model->shape()).c_str(), risk.c_str(),
+                 o.raw ? "raw" : "fused", closer);
+  }
   if (o.output == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
     if (std::fflush(stdout) != 0) return fail("cannot write to stdout");

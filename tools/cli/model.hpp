@@ -45,6 +45,9 @@ class Model {
   // process(), one per input beam of `laser`; nullptr for a point head.
   virtual const float* spread(int /*laser*/ = 0) const { return nullptr; }
   virtual const float* probability_within(int /*laser*/ = 0) const { return nullptr; }
+  // The weights' map from an asked risk level to their belief's own (risk_calibration.hpp): the
+  // identity for a file without metadata risk_calibration, a point head, or a test's fake.
+  virtual RiskCalibration<float> risk_calibration() const { return {}; }
 
   // A distributional model's risk level when the caller names none: the weights file's metadata
   // "default_risk" (the level its model card chose on the navigation benchmark), else 0.5, the median.

@@ -46,6 +46,7 @@ class ModelImpl final : public Model {
       return nullptr;
     }
   }
+  RiskCalibration<float> risk_calibration() const override { return net_.risk_calibration().template as<float>(); }
   const float* probability_within(int laser = 0) const override {
     if constexpr (Net::distribution) {
       return ws_->probability_within(laser);

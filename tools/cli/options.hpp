@@ -20,7 +20,8 @@ struct Options {
   std::string svg;                    // picture file (per scan: NAME_0001.svg, ... when several)
   std::string truth;                  // ground truth in the input's format, for the pictures
   int overlap = -1;                   // beams shared by neighbouring windows; -1: half a window
-  std::optional<double> risk;         // distributional heads: fuse r_a (unset: the median, 0.5)
+  std::optional<double> risk;         // distributional heads: fuse r_a (unset: the file's default_risk, else 0.5)
+  bool uncalibrated_risk = false;     // read --risk as the belief's own level, not through the file's risk_calibration
   std::string spread;                 // distributional heads: the per-beam spread [m], in the input's format
   std::string input = "-";
   bool help = false;

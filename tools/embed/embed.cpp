@@ -6,11 +6,13 @@
 // layers/weight_storage.hpp) and the header defines `IDENTIFIER`, a const hallucinate::Network of
 // type IDENTIFIER_spec built at compile time from the folded layers' arrays: it lives in read-only
 // memory (flash) and needs no loader and no RAM copy of the weights.
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <hallucinate/io/load.hpp>
@@ -132,6 +134,21 @@ bool write_network(std::FILE* f, const std::string& source, const std::string& n
                source.c_str(), weight_storage_name<typename S::weight_storage>(), name.c_str(), spec_text<S>().c_str(),
                name.c_str(), name.c_str(), name.c_str());
   put_scalar(f, static_cast<double>(net->max_range()), std::is_same<typename S::scalar, float>::value);
+  // The weights' risk calibration (risk_calibration.hpp), its knots as the loader checked them.
+  if (const auto& c = net->risk_calibration(); !c.identity()) {
+    using C = std::decay_t<decltype(c)>;
+    std::array<double, C::capacity> asked{}, model{};
+    for (int j = 0; j < c.knots(); ++j) {
+      asked[std::size_t(j)] = c.asked_knot(j);
+      model[std::size_t(j)] = c.model_knot(j);
+    }
+    std::fprintf(f, "\n  hallucinate::RiskCalibration<%s>::constant(%d, ",
+                 std::is_same<typename S::scalar, float>::value ? "float" : "double", c.knots());
+    put_array(f, asked);
+    std::fprintf(f, ", ");
+    put_array(f, model);
+    std::fprintf(f, "),");
+  }
   for_each_layer<S>([&](auto index) {
     constexpr int l = decltype(index)::value;
     const auto& layer = net->template layer<l>();

@@ -76,6 +76,8 @@ class Instances {
   // metadata. Every instance the pool makes is given it; nothing writes it after that, so reading it
   // while another thread uses that instance is no race.
   float default_risk() const { return first_->default_risk(); }
+  // The weights' risk calibration (risk_calibration.hpp), read-only after loading as above.
+  RiskCalibration<float> risk_calibration() const { return first_->risk_calibration(); }
 
  private:
   std::unique_ptr<cli::Model> make() const {

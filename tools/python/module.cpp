@@ -73,6 +73,13 @@ class Model {
   int beams() const { return weights().shape.beams; }
   // The weights file's default risk level, as the loaded cli::Model says (cli::load_model reads it).
   float default_risk() const { return pool_->default_risk(); }
+  // The file's risk calibration knots, (asked, belief level) pairs: [] for the identity.
+  py::list risk_calibration() const {
+    const RiskCalibration<float> c = pool_->risk_calibration();
+    py::list out;
+    for (int j = 0; j < c.knots(); ++j) out.append(py::make_tuple(c.asked_knot(j), c.model_knot(j)));
+    return out;
+  }
 
   // The network on rows of beams() values: the [0, 1] interface, or metres (x * (1 / s) in, y * s out,
   // the operations of Network::hallucinate).
@@ -266,7 +273,7 @@ class Hallucinator {
                const std::string& sanitising, py::object no_return_at, float sentinel_tolerance, const std::string& nan,
                const std::string& below_range_min, const std::string& fusion, const std::string& invalid_beams,
                int overlap, bool align_windows, py::object ring, double ring_start, const std::string& unseen,
-               float horizon, py::object risk_or_none, float within_distance)
+               float horizon, py::object risk_or_none, float within_distance, bool calibrated_risk)
       : model_(model) {
     Setup setup;
     setup.several = !lasers.is_none();
@@ -314,6 +321,7 @@ class Hallucinator {
     const float risk = risk_or_none.is_none() ? model.default_risk() : number(risk_or_none);
     o.risk = risk;
     o.within_distance = within_distance;
+    o.calibrated_risk = calibrated_risk;
     if (model.weights().shape.head == HeadKind::point && (risk != 0.5f || within_distance != 0.0f))
       throw py::value_error("risk and within_distance need a distributional head; this model has a point head (" +
                             cli::describe(model.weights().shape) + ")");
@@ -522,6 +530,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("default_risk", &Model::default_risk,
                              "the risk level a Hallucinator uses when given none: the file's metadata\n"
                              "default_risk (chosen on the navigation benchmark), else 0.5 (the median)")
+      .def_property_readonly("risk_calibration", &Model::risk_calibration,
+                             "the file's map from an asked risk level to its belief's own (metadata risk_calibration,\n"
+                             "fitted on validation scenes): [(asked, belief level), ...], linear between them and\n"
+                             "through (0, 0) and (1, 1); [] when the file has none (the levels are the belief's)")
       .def("infer", [](Model& x, py::handle scaled, py::handle out) { return x.run(scaled, out, false, "scaled"); },
            py::arg("scaled"), py::arg("out") = py::none(),
            "The network's own interface: float32 [N] or [scans, N] of range / max_range in [0, 1], the same\n"
@@ -551,7 +563,7 @@ PYBIND11_MODULE(_core, m) {
                            "Raises ValueError for a geometry or option it cannot serve.")
       .def(py::init<const Model&, py::object, py::object, py::object, py::object, py::object, py::object, py::object,
                     const std::string&, py::object, float, const std::string&, const std::string&, const std::string&,
-                    const std::string&, int, bool, py::object, double, const std::string&, float, py::object, float>(),
+                    const std::string&, int, bool, py::object, double, const std::string&, float, py::object, float, bool>(),
            py::arg("model"), py::kw_only(), py::arg("angle_min") = py::none(), py::arg("angle_increment") = py::none(),
            py::arg("count") = py::none(), py::arg("range_min") = py::none(), py::arg("range_max") = py::none(),
            py::arg("angle_max") = py::none(), py::arg("lasers") = py::none(),
@@ -560,7 +572,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("fusion") = "conservative", py::arg("invalid_beams") = "keep_input", py::arg("overlap") = -1,
            py::arg("align_windows") = true, py::arg("ring") = py::none(), py::arg("ring_start") = -M_PI,
            py::arg("unseen") = "no_return", py::arg("horizon") = 0.0f, py::arg("risk") = py::none(),
-           py::arg("within_distance") = 0.0f)
+           py::arg("within_distance") = 0.0f, py::arg("calibrated_risk") = true)
       .def_property_readonly("count", &Hallucinator::count, "beams per scan, in and out (of the first laser)")
       .def_property_readonly("model", &Hallucinator::model)
       .def_property_readonly("angle_min", [](const Hallucinator& h) { return h.geometry().angle_min; })
@@ -572,6 +584,8 @@ PYBIND11_MODULE(_core, m) {
         return h.options().fusion == hallucinate::scan::Fusion::raw ? "raw" : "conservative"; })
       .def_property_readonly("nan", [](const Hallucinator& h) { return reading_name(h.options().sanitising.nan); })
       .def_property_readonly("risk", [](const Hallucinator& h) { return h.options().risk; })
+      .def_property_readonly("calibrated_risk", [](const Hallucinator& h) { return h.options().calibrated_risk; },
+                             "whether risk is read through the file's risk_calibration (and P(within) given through it)")
       .def_property_readonly("ring", [](const Hallucinator& h) { return h.options().ring; },
                              "whether the beams are merged into a 360 deg ring that wraps round")
       .def_property_readonly("grid_beams", [](const Hallucinator& h) { return h.grid().beams; },

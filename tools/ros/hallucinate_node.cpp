@@ -7,8 +7,8 @@
 // Parameters (private): ~weights (default: the shipped model), ~mode (fused | raw), ~overlap (beams
 // shared by neighbouring windows, -1: half a window), ~risk (distributional models: the level a of the
 // fused range r_a, P(obstacle nearer than r_a) = a; default: the weights file's default_risk, else
-// 0.5, the median), ~beams / ~skip / ~gamma
-// (for a weights file without metadata).
+// 0.5, the median; read through the file's risk_calibration, risk_calibration.hpp, unless
+// ~calibrated_risk is false), ~beams / ~skip / ~gamma (for a weights file without metadata).
 #include <memory>
 #include <string>
 
@@ -75,6 +75,8 @@ int main(int argc, char** argv) {
   std::string weights, mode, skip, gamma;
   int overlap = -1, beams = 0;
   double risk = 0.5;
+  bool calibrated_risk = true;
+  private_nh.param("calibrated_risk", calibrated_risk, true);
   private_nh.param<std::string>("weights", weights, hallucinate::cli::default_weights_path(argv[0]));
   private_nh.param<std::string>("mode", mode, "fused");
   private_nh.param("overlap", overlap, -1);
@@ -109,8 +111,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.risk = risk_given ? static_cast<float>(risk) : model->default_risk();
-  ROS_INFO("hallucinate: %s, %s mode, weights %s", hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(),
-           weights.c_str());
+  options.calibrated_risk = calibrated_risk;
+  if (model->shape().head == hallucinate::HeadKind::point) {
+    ROS_INFO("hallucinate: %s, %s mode, weights %s", hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(),
+             weights.c_str());
+  } else {
+    const auto c = model->risk_calibration();
+    ROS_INFO("hallucinate: %s, %s mode, risk %g (belief level %.4g), weights %s",
+             hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(), double(options.risk),
+             double(calibrated_risk ? c.model_level(options.risk) : options.risk), weights.c_str());
+  }
   Node node(nh, private_nh, std::move(model), options);
   ros::spin();
   return 0;

@@ -19,7 +19,7 @@ using cli::Failure;
 
 const char* usage =
     "usage: hallucinate-eval --weights FILE (--data DIR [--split NAME]... | --x F --y F [--mask F]) [--threads 2]\n"
-    "         [--calibration FILE.csv]\n"
+    "         [--calibration FILE.csv] [--uncalibrated]\n"
     "--data DIR reads DIR/NAME_{x,y}.npy for each --split (default: test), and DIR/NAME_mask.npy if there\n"
     "is one (a label mask: only beams marked 1 are scored). One line per split:\n"
     "  split NAME samples N rmsle R baseline_rmsle B\n"
@@ -30,8 +30,10 @@ const char* usage =
     "F: the fraction of beams whose truth is nearer than r_a (hidden: the laser reads > 0.2 m beyond the\n"
     "truth; near_hidden: and the truth is within 1.5 m). A pinball model adds ' pinball P quantile Q' and\n"
     "the calibration of its level Q. --calibration FILE.csv: every split's fractions for a = 0.001 ..\n"
-    "0.009 and 0.01 .. 0.99 (a pinball model: its level; an rmsle model: a = nan), for\n"
-    "tools/train/reliability.py and tools/train/recalibration_study.py.\n";
+    "0.009 and 0.01 .. 0.99 (a pinball model: its level; an rmsle model: a = nan), each with the model\n"
+    "level its r_a is the belief's quantile at, for tools/train/reliability.py, recalibration_study.py\n"
+    "and fit_risk_calibration.py. A file with metadata risk_calibration (risk_calibration.hpp) gives r_a\n"
+    "at the level it maps a to, as the scan front end does; --uncalibrated: at a itself.\n";
 
 std::string meta(const io::SafetensorsView& f, const char* key, const std::string& fallback) {
   char buf[256];
@@ -44,7 +46,9 @@ int run(int argc, char** argv) {
     std::fputs(usage, stdout);
     return 0;
   }
-  cli::Args a(argc, argv, {"--weights", "--data", "--x", "--y", "--mask", "--threads", "--calibration"}, {}, {"--split"});
+  cli::Args a(argc, argv, {"--weights", "--data", "--x", "--y", "--mask", "--threads", "--calibration"}, {"--uncalibrated"},
+                {"--split"});
+  const bool uncalibrated = a.has("--uncalibrated");
   const std::string weights = a.get("--weights");
   if (weights.empty()) throw Failure("--weights FILE is required", 2);
   struct Files {
@@ -95,11 +99,12 @@ int run(int argc, char** argv) {
     if (text.empty() || *end != '\0' || !(q > 0 && q < 1)) throw Failure(weights + ": metadata quantile '" + text + "' is not in (0, 1)");
   }
   const std::string csv_path = a.get("--calibration");
-  std::string csv = "split,a,all,hidden,near_hidden,beams_all,beams_hidden,beams_near_hidden\n";
-  auto csv_row = [&](const std::string& name, double level, const train::Calibration& c, std::size_t j) {
+  std::string csv = "split,a,model_level,all,hidden,near_hidden,beams_all,beams_hidden,beams_near_hidden\n";
+  auto csv_row = [&](const std::string& name, double level, double model_level, const train::Calibration& c,
+                     std::size_t j) {
     char b[256];
-    std::snprintf(b, sizeof b, "%s,%g,%.6f,%.6f,%.6f,%lld,%lld,%lld\n", name.c_str(), level, c.fraction(0, j), c.fraction(1, j),
-                  c.fraction(2, j), c.beams[0], c.beams[1], c.beams[2]);
+    std::snprintf(b, sizeof b, "%s,%g,%.7g,%.6f,%.6f,%.6f,%lld,%lld,%lld\n", name.c_str(), level, model_level,
+                  c.fraction(0, j), c.fraction(1, j), c.fraction(2, j), c.beams[0], c.beams[1], c.beams[2]);
     csv += b;
   };
   auto print_level = [](const std::string& name, double level, const train::Calibration& c, std::size_t j) {
@@ -125,13 +130,17 @@ int run(int argc, char** argv) {
       const train::Score sc = train::evaluate(*net, d, threads);
       std::printf("split %s samples %d rmsle %.6f baseline_rmsle %.6f", name.c_str(), sc.samples, sc.rmsle, sc.baseline);
       if constexpr (is_distribution_head<typename S::head>) {
+        // The asked levels a, and the belief's level the front end reads each through (risk_calibration.hpp).
         const auto grid = train::calibration_grid();
-        const train::Calibration c = train::evaluate_belief(*net, d, grid, max_range, threads, truncated);
+        std::vector<double> model_levels;
+        for (const double level : grid)
+          model_levels.push_back(uncalibrated ? level : double(net->risk_calibration().model_level(typename S::scalar(level))));
+        const train::Calibration c = train::evaluate_belief(*net, d, model_levels, max_range, threads, truncated);
         std::printf(" %s %.6f\n", truncated ? "truncated_nll" : "nll", c.mean_loss());
         for (std::size_t j = 0; j < grid.size(); ++j) {
           for (const double printed : {0.01, 0.05, 0.1, 0.5})
             if (grid[j] == printed) print_level(name, grid[j], c, j);
-          csv_row(name, grid[j], c, j);
+          csv_row(name, grid[j], model_levels[j], c, j);
         }
         print_beams(name, c);
       } else {
@@ -143,7 +152,7 @@ int run(int argc, char** argv) {
         } else {
           std::printf("\n");
         }
-        csv_row(name, pinball ? q : NAN, c, 0);
+        csv_row(name, pinball ? q : NAN, pinball ? q : NAN, c, 0);
       }
     }
    });

@@ -4,10 +4,11 @@
 A distributional model's range r_a is too far when more than a of the truths lie below it. A map
 fitted on validation data, asked level a -> the model level m whose validation coverage is a, would
 fix that on data like the validation scenes; this measures how much of it carries over to other
-splits, before anyone builds the map into the library. Inputs are hallucinate-eval --calibration
-CSVs (every split's coverage at the model levels 0.001 .. 0.009 and 0.01 .. 0.99; before session 13
-from 0.01 only). A model level below the grid's first cannot be read off the CSVs: such rows say so
-instead of guessing.
+splits (tools/train/fit_risk_calibration.py then writes the map into the weights file). Inputs are
+hallucinate-eval --calibration CSVs: every split's coverage at the levels 0.001 .. 0.009 and 0.01 ..
+0.99, each with the belief's own level in column model_level (before session 13 from 0.01 only,
+before session 14 without model_level). A model level below the grid's first cannot be read off
+the CSVs: such rows say so instead of guessing.
 
   usage: recalibration_study.py --fit VAL.csv [--fit-split val] OTHER.csv ...
 """
@@ -29,9 +30,11 @@ def curves(path):
             missing = {"split", "a", "all", "hidden"} - set(reader.fieldnames or [])
             if missing:
                 sys.exit(f"error: {path}: not a hallucinate-eval --calibration CSV (no {', '.join(sorted(missing))} column)")
+            # The belief's own level (a file with a risk_calibration reads each a at another level).
+            level = "model_level" if "model_level" in reader.fieldnames else "a"
             for r in reader:
                 a, c, h = out.setdefault(r["split"], ([], [], []))
-                a.append(float(r["a"]))
+                a.append(float(r[level]))
                 c.append(float(r["all"]))
                 h.append(float(r["hidden"]))
     except (OSError, ValueError) as e:

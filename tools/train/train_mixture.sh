@@ -5,7 +5,8 @@
 # model's data (tables_passages.recipe, the five training splits of train_shipped.sh) plus training
 # pairs from navigation-benchmark-like scenes, in the seen styles and in the varied furniture style
 # (docs/dataset.md), drawn with another seed than the benchmark's (tools/train/navbench_windows.py);
-# then chooses its default risk level on validation scenes of the benchmark (seed 11, seen styles;
+# then fits its risk calibration on the validation split (tools/train/fit_risk_calibration.py), chooses
+# its default risk level on validation scenes of the benchmark (seed 11, seen styles;
 # tools/train/choose_risk.py) and evaluates it. One thread; a rerun with the same build gives the same file.
 #   usage: tools/train/train_mixture.sh BUILD WORK      (BUILD: a build with the tools; WORK: scratch)
 #   TRAIN_STYLES (default "seen varied", the shipped model's): the styles of the benchmark-like scenes,
@@ -41,11 +42,16 @@ EOF
 "$build/tools/train/hallucinate-train" --train-x "$data/train_all_x.npy" --train-y "$data/train_all_y.npy" \
   --val-x "$data/val_x.npy" --val-y "$data/val_y.npy" --head mixture2_deep --loss "${LOSS:-nll}" --noise 0.02 --threads 1 \
   --lr 0.001 --lr-schedule cosine --lr-final 0.00001 --seed "${SEED:-3}" --epochs 20 --out "$work/model.safetensors" | tee "$work/train.log"
+# The risk calibration first, so that the levels the benchmark tries, and the one chosen, are asked levels.
+"$build/tools/train/hallucinate-eval" --weights "$work/model.safetensors" --data "$data" --split val \
+  --calibration "$work/tables_passages_val_calibration.csv" > "$work/eval_val.txt"
+$py "$root/tools/train/fit_risk_calibration.py" --csv "$work/tables_passages_val_calibration.csv" \
+  --weights "$work/model.safetensors" --out "$work/default.safetensors" | tee "$work/risk_calibration.txt"
 "$build/tools/navbench/hallucinate-navbench" --no-default-models --seed 11 --per-family 10 \
-  --weights "$work/model.safetensors" --name model --risk 0.05,0.1,0.2,0.3,0.5,0.6,0.7,0.8 \
+  --weights "$work/default.safetensors" --name model --risk 0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.6,0.7,0.8 \
   --csv "$work/validation.csv" > "$work/validation.md"
-$py "$root/tools/train/choose_risk.py" --csv "$work/validation.csv" --name model --weights "$work/model.safetensors" \
-  --out "$work/default.safetensors" | tee "$work/choose_risk.txt"
+$py "$root/tools/train/choose_risk.py" --csv "$work/validation.csv" --name model --weights "$work/default.safetensors" \
+  | tee "$work/choose_risk.txt"
 held=$work/held_out
 "$build/tools/sim/hallucinate-sim" generate --recipe "$root/tools/sim/recipes/held_out.recipe" --out "$held" --quiet
 "$build/tools/train/hallucinate-eval" --weights "$work/default.safetensors" --data "$data" --split test \
