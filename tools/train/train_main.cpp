@@ -330,11 +330,8 @@ int run(int argc, char** argv) {
     throw Failure(std::string("--head must be ") + cli::head_options_text + ", not '" + st.head + "'", 2);
   const bool point = st.head == "point";
   const std::string loss = a.get("--loss", point ? "rmsle" : "nll");
-  if (loss == "rmsle") st.options.loss.kind = train::LossKind::rmsle;
-  else if (loss == "nll") st.options.loss.kind = train::LossKind::nll;
-  else if (loss == "truncated_nll") st.options.loss.kind = train::LossKind::truncated_nll;
-  else if (loss == "pinball") st.options.loss.kind = train::LossKind::pinball;
-  else throw Failure("--loss must be rmsle, nll, truncated_nll or pinball, not '" + loss + "'", 2);
+  if (!train::loss_kind_of(loss, st.options.loss.kind))
+    throw Failure("--loss must be " + train::named_losses_text() + ", not '" + loss + "'", 2);
   const bool likelihood = train::is_likelihood(st.options.loss.kind);
   if (likelihood && point) throw Failure("--loss " + loss + " needs a distributional head (--head laplace or mixture2)", 2);
   if (!likelihood && !point)

@@ -22,7 +22,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "../gamma.hpp"
 #include "../head.hpp"
@@ -45,6 +47,24 @@ inline const char* loss_name(LossKind k) noexcept {
 }
 
 // The likelihood losses, which need a belief.
+// The losses a caller may name, in the order messages list them; loss_kind_of reads loss_name back.
+inline constexpr LossKind named_losses[] = {LossKind::rmsle, LossKind::nll, LossKind::truncated_nll, LossKind::pinball};
+inline bool loss_kind_of(std::string_view name, LossKind& out) noexcept {
+  for (const LossKind k : named_losses)
+    if (name == loss_name(k)) {
+      out = k;
+      return true;
+    }
+  return false;
+}
+// "rmsle, nll, truncated_nll or pinball": for messages.
+inline std::string named_losses_text() {
+  std::string t;
+  constexpr std::size_t n = sizeof named_losses / sizeof named_losses[0];
+  for (std::size_t i = 0; i < n; ++i) t += (i == 0 ? "" : i + 1 == n ? " or " : ", ") + std::string(loss_name(named_losses[i]));
+  return t;
+}
+
 inline bool is_likelihood(LossKind k) noexcept { return k == LossKind::nll || k == LossKind::truncated_nll; }
 
 // The loss a head trains with: `automatic` resolved, and a loss the head cannot use refused.
