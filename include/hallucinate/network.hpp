@@ -43,11 +43,27 @@ struct tuples<S, std::integer_sequence<int, l...>> {
   using layers = std::tuple<typename layer_of<S, l>::type...>;
   using activations = std::tuple<typename activation_of<S, l>::type...>;
 };
+
+// A distributional network's risk calibration (risk_calibration.hpp); a point network has no risk
+// levels, and this empty base costs it no bytes.
+template <class T, bool distribution>
+struct RiskLevels {
+  constexpr RiskLevels() noexcept = default;
+  constexpr explicit RiskLevels(const RiskCalibration<T>& c) noexcept : calibration(c) {}
+  RiskCalibration<T> calibration{};
+};
+template <class T>
+struct RiskLevels<T, false> {
+  constexpr RiskLevels() noexcept = default;
+  constexpr explicit RiskLevels(const RiskCalibration<T>&) noexcept {}
+  static constexpr RiskCalibration<T> calibration{};  // the identity
+};
 }  // namespace detail
 
 template <class S>
-class Network {
+class Network : private detail::RiskLevels<typename S::scalar, is_distribution_head<typename S::head>> {
   static_assert(spec_is_valid<S>(), "hallucinate: invalid network spec");
+  using Levels = detail::RiskLevels<typename S::scalar, is_distribution_head<typename S::head>>;
   using tuples = detail::tuples<S, std::make_integer_sequence<int, S::layers>>;
 
  public:
@@ -115,7 +131,7 @@ class Network {
   void hallucinate_at_risk(const scalar* ranges, scalar risk, scalar* hallucinated, Workspace& ws) const noexcept {
     static_assert(distribution, "hallucinate: hallucinate_at_risk needs a distributional head (head.hpp)");
     hallucinate_belief(ranges, ws.belief_, ws);
-    quantile(ws.belief_, risk_calibration_.model_level(risk), hallucinated);
+    quantile(ws.belief_, Levels::calibration.belief_level(risk), hallucinated);
   }
 
   // Split over several threads: infer_part in split.hpp.
@@ -135,7 +151,7 @@ class Network {
   scalar max_range() const noexcept { return max_range_; }
   // The weights' map from an asked risk level to their belief's own (risk_calibration.hpp; the
   // identity unless the file carries metadata risk_calibration).
-  const RiskCalibration<scalar>& risk_calibration() const noexcept { return risk_calibration_; }
+  const RiskCalibration<scalar>& risk_calibration() const noexcept { return Levels::calibration; }
   // False until a loader has filled this network; an unloaded network outputs zeros.
   bool loaded() const noexcept { return loaded_; }
 
@@ -211,13 +227,12 @@ class Network {
   // in read-only memory (a microcontroller's flash) and loading costs no RAM.
   constexpr Network(const typename tuples::layers& layers, scalar max_range,
                     const RiskCalibration<scalar>& calibration) noexcept
-      : layers_(layers), max_range_(max_range), risk_calibration_(calibration), loaded_(true),
+      : Levels(calibration), layers_(layers), max_range_(max_range), loaded_(true),
         isa_(HALLUCINATE_DISPATCH ? simd::chosen_isa() : simd::all_isas[0]) {}
 
   friend struct NetworkWriter;
   typename tuples::layers layers_{};
   scalar max_range_ = scalar(30);
-  RiskCalibration<scalar> risk_calibration_{};
   bool loaded_ = false;
   simd::Isa isa_ = simd::chosen_isa();
 };
@@ -233,7 +248,7 @@ struct NetworkWriter {
   static void set_max_range(Network<S>& net, typename S::scalar s) noexcept { net.max_range_ = s; }
   template <class S>
   static void set_risk_calibration(Network<S>& net, const RiskCalibration<typename S::scalar>& c) noexcept {
-    net.risk_calibration_ = c;
+    if constexpr (Network<S>::distribution) net.Network<S>::Levels::calibration = c;  // a point network has none
   }
   template <class S>
   static void set_loaded(Network<S>& net, bool loaded) noexcept { net.loaded_ = loaded; }

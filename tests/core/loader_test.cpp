@@ -455,20 +455,24 @@ TEST_CASE("metadata risk_calibration is read into the network; a bad one is one 
     REQUIRE_MESSAGE(s.ok(), s.message());
     const auto& c = net->risk_calibration();
     REQUIRE(c.knots() == 3);
-    CHECK(c.asked_knot(0) == 0.01);
-    CHECK(c.model_knot(0) == 0.004);
+    CHECK(c.asked_knot(0) == double(0.01f));  // as the network's float holds them
+    CHECK(c.belief_knot(0) == double(0.004f));
     CHECK(c.asked_knot(2) == 0.5);
-    CHECK(c.model_knot(2) == 0.48);
-    CHECK(c.model_level(0.1f) == doctest::Approx(0.07f).epsilon(1e-6));
+    CHECK(c.belief_knot(2) == double(0.48f));
+    CHECK(c.belief_level(0.1f) == doctest::Approx(0.07f).epsilon(1e-6));
   }
-  // 32 knots fit the metadata buffer; 33 are too many.
+  // 32 knots at 9 significant digits fit the metadata buffer; 33 are too many.
   std::string many;
-  for (int j = 1; j <= 33; ++j) many += (j > 1 ? "," : "") + std::to_string(j / 40.0) + ":" + std::to_string(j / 41.0);
+  char pair[64];
+  for (int j = 1; j <= 33; ++j) {
+    std::snprintf(pair, sizeof pair, "%s%.9g:%.9g", j > 1 ? "," : "", 0.001 + j / 34.0, 0.0013 + j / 35.0);
+    many += pair;
+  }
   const std::string thirty_two = many.substr(0, many.rfind(','));
   Status s = load<MixtureSpec>(with_calibration(thirty_two));
   CHECK_MESSAGE(s.ok(), s.message());
   expect(load<MixtureSpec>(with_calibration(many)), StatusCode::bad_metadata, {"risk_calibration", "32 pairs"});
-  expect(load<MixtureSpec>(with_calibration("0.1:0.2:0.3")), StatusCode::bad_metadata, {"risk_calibration", "asked:model"});
+  expect(load<MixtureSpec>(with_calibration("0.1:0.2:0.3")), StatusCode::bad_metadata, {"risk_calibration", "asked:belief"});
   expect(load<MixtureSpec>(with_calibration("0.1:0.07,")), StatusCode::bad_metadata, {"risk_calibration"});
   expect(load<MixtureSpec>(with_calibration("")), StatusCode::bad_metadata, {"risk_calibration"});
   expect(load<MixtureSpec>(with_calibration("0.1:nan")), StatusCode::bad_metadata, {"risk_calibration"});
@@ -476,6 +480,8 @@ TEST_CASE("metadata risk_calibration is read into the network; a bad one is one 
   expect(load<MixtureSpec>(with_calibration("0.1:0.07,0.2:0.07")), StatusCode::bad_metadata, {"knot 1", "does not rise"});
   expect(load<MixtureSpec>(with_calibration("0.1:1")), StatusCode::bad_metadata, {"knot 0", "(0, 1)"});
   expect(load<MixtureSpec>(with_calibration("0:0.1")), StatusCode::bad_metadata, {"knot 0", "(0, 1)"});
+  // Knots a float cannot keep apart, though a double could.
+  expect(load<MixtureSpec>(with_calibration("0.5:0.4,0.500000000001:0.6")), StatusCode::bad_metadata, {"knot 1", "too close"});
   // A point head has no levels to map.
   const Bytes point = good_file();
   expect(load(with_header(point, replace_once(header_of(point), "\"gamma\":\"2\"",
@@ -488,5 +494,23 @@ TEST_CASE("metadata risk_calibration is read into the network; a bad one is one 
   const Bytes bad = with_calibration("0.2:0.1,0.1:0.3");
   CHECK_FALSE(io::load_safetensors(bad.data(), bad.size(), *net).ok());
   CHECK(net->risk_calibration().knots() == 1);
-  CHECK(net->risk_calibration().model_knot(0) == 0.1);
+  CHECK(net->risk_calibration().belief_knot(0) == double(0.1f));
+  // So does a good calibration in a file refused for a tensor.
+  const std::string other = "0.3:0.2";
+  Bytes bad_tensor = with_calibration(other);
+  {
+    io::SafetensorsView file;
+    REQUIRE(file.open(bad_tensor.data(), bad_tensor.size()).ok());
+    io::TensorInfo t;
+    REQUIRE(file.find("convs.0.weight", t));
+    const std::size_t at = static_cast<std::size_t>(t.data - bad_tensor.data());
+    const float inf = std::numeric_limits<float>::infinity();
+    std::memcpy(bad_tensor.data() + at, &inf, 4);
+    bad_tensor = test::resealed(bad_tensor);
+  }
+  CHECK_FALSE(io::load_safetensors(bad_tensor.data(), bad_tensor.size(), *net).ok());
+  CHECK(net->risk_calibration().belief_knot(0) == double(0.1f));
+  // A file without the key loads the identity over an earlier calibration.
+  REQUIRE(io::load_safetensors(mixture.data(), mixture.size(), *net).ok());
+  CHECK(net->risk_calibration().identity());
 }

@@ -55,7 +55,7 @@ TEST_CASE("an embedded network carries its file's risk calibration, and reads ri
   REQUIRE(e.knots() == l.knots());
   for (int j = 0; j < l.knots(); ++j) {
     CHECK(e.asked_knot(j) == l.asked_knot(j));
-    CHECK(e.model_knot(j) == l.model_knot(j));
+    CHECK(e.belief_knot(j) == l.belief_knot(j));
   }
   const test::GoldenIO golden = test::load_io("head_mixture2_authors_add_g2");
   auto ws = std::make_unique<Network<S>::Workspace>();

@@ -122,8 +122,8 @@ class CalibratedRisk(unittest.TestCase):
     def test_the_model_gives_its_knots_and_a_file_without_has_none(self):
         got = hallucinate.load(self.calibrated).risk_calibration
         self.assertEqual(len(got), len(self.knots))
-        for (a, m), (ga, gm) in zip(self.knots, got):
-            self.assertEqual((a, m), (ga, gm))
+        for (a, m), (ga, gm) in zip(self.knots, got):  # as the float network holds them
+            self.assertEqual((float(np.float32(a)), float(np.float32(m))), (ga, gm))
         self.assertEqual(hallucinate.load(self.plain).risk_calibration, [])
 
     def test_an_asked_knot_is_the_belief_level_it_maps_to_and_off_is_the_level_itself(self):

@@ -81,8 +81,8 @@ TEST_CASE("a max_range the scalar type cannot hold is rejected") {
   CHECK_FALSE(s.ok());
 }
 
-// Gap 3 (fixed: a known key too long is bad_metadata). A metadata value longer than the loader's buffer (1024 bytes since a risk_calibration
-// of 32 knots must fit; 256 before) is treated as absent, so a spec
+// Gap 3 (fixed: a known key too long is bad_metadata). A metadata value longer than the loader's
+// buffer (1024 bytes) was treated as absent, so a spec
 // setting that contradicts the network is silently skipped: here beams "128" (the paper's N) padded
 // with spaces loads into the authors' N = 126 network. It must be bad_metadata.
 TEST_CASE("an over-long metadata value is an error, not an absent key") {

@@ -45,7 +45,7 @@ bool same_network(const Network<S>& a, const Network<S>& b) {
   const auto &ca = a.risk_calibration(), &cb = b.risk_calibration();
   bool same_calibration = ca.knots() == cb.knots();
   for (int j = 0; same_calibration && j < ca.knots(); ++j)
-    same_calibration = ca.asked_knot(j) == cb.asked_knot(j) && ca.model_knot(j) == cb.model_knot(j);
+    same_calibration = ca.asked_knot(j) == cb.asked_knot(j) && ca.belief_knot(j) == cb.belief_knot(j);
   return a.loaded() == b.loaded() && std::memcmp(&ra, &rb, sizeof ra) == 0 && same_calibration &&
          detail::same_layers(a, b, std::make_integer_sequence<int, S::layers>{});
 }

@@ -183,6 +183,13 @@ TEST_CASE_TEMPLATE("a calibrated network: risk a fuses r at the mapped level, P(
   const double asked[] = {0.05, 0.2, 0.5}, model[] = {0.02, 0.12, 0.43};
   RiskCalibration<float> c;
   REQUIRE(RiskCalibration<float>::from_knots(asked, model, 3, c).ok());
+  // The inverse map written out: belief level -> asked level through (0, 0), the knots, (1, 1).
+  auto inverse_map = [&](double p) {
+    const double x[] = {0.0, model[0], model[1], model[2], 1.0}, y[] = {0.0, asked[0], asked[1], asked[2], 1.0};
+    for (int j = 0; j < 4; ++j)
+      if (p <= x[j + 1]) return y[j] + (p - x[j]) / (x[j + 1] - x[j]) * (y[j + 1] - y[j]);
+    return 1.0;
+  };
   NetworkWriter::set_risk_calibration(*rig.net, c);
   const std::vector<float> in = scan_of(126, 21);
   using Net = Network<S>;
@@ -215,7 +222,7 @@ TEST_CASE_TEMPLATE("a calibrated network: risk a fuses r at the mapped level, P(
         CHECK(out[k] == doctest::Approx(expected[k]).epsilon(1e-5));
         moved += std::fabs(at_m[k] - at_a[k]) > 1e-3f;
         const float p = p_model[k];
-        const float asked_p = calibrated ? c.asked_level(p) : p;
+        const float asked_p = calibrated ? float(inverse_map(double(p))) : p;
         CHECK(rig.ws->probability_within()[int(k)] == doctest::Approx(asked_p).epsilon(1e-5));
       }
       CHECK(moved > 0);  // the calibration changes the range

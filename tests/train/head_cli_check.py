@@ -127,9 +127,9 @@ def main():
           f"fitted knots {knots}")
     with open(out("val.csv"), newline="") as f:
         plain = list(csv.DictReader(f))
-    levels = [float(r["model_level"]) for r in plain]
+    levels = [float(r["belief_level"]) for r in plain]
     coverage = [float(r["all"]) for r in plain]
-    check(levels == grid, "an uncalibrated file's model_level column is not its a")
+    check(levels == grid, "an uncalibrated file's belief_level column is not its a")
     run([a.eval, "--weights", out("calibrated.safetensors"), "--data", data, "--split", "val", "--calibration",
          out("val_calibrated.csv")])
     with open(out("val_calibrated.csv"), newline="") as f:
@@ -139,8 +139,8 @@ def main():
         if r is None:
             check(False, f"asked knot {asked} is not on the CSV grid")
             continue
-        check(abs(float(r["model_level"]) - level) <= 1e-6 * level + 1e-9,
-              f"asked {asked}: CSV model_level {r['model_level']}, knot {level}")
+        check(abs(float(r["belief_level"]) - level) <= 1e-6 * level + 1e-9,
+              f"asked {asked}: CSV belief_level {r['belief_level']}, knot {level}")
         j = max(i for i, m in enumerate(levels) if m <= level)
         step = coverage[min(j + 1, len(coverage) - 1)] - coverage[j]
         check(abs(float(r["all"]) - asked) <= step + 1e-9,

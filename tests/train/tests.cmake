@@ -64,6 +64,10 @@ if(TARGET hallucinate-train AND TARGET hallucinate-eval)
             --work ${CMAKE_CURRENT_BINARY_DIR}/train_head_cli)
 endif()
 
+# tools/train/fit_risk_calibration.py on made-up calibration curves whose knots are known.
+add_test(NAME train_fit_risk_calibration_test
+  COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/fit_risk_calibration_check.py)
+
 # tools/train/recalibration_study.py on made-up calibration curves whose answers are known.
 add_test(NAME train_recalibration_study_test
   COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/recalibration_study_check.py)

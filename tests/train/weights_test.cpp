@@ -64,12 +64,18 @@ TEST_CASE("weights/default.safetensors, the shipped mixture, loads into Network<
   const auto bytes = test::read_file(HALLUCINATE_SHIPPED_WEIGHTS_FILE);
   io::SafetensorsView view;
   REQUIRE(view.open(bytes.data(), bytes.size()).ok());
-  for (const char* key : {"beams", "channels", "skip", "gamma", "head", "components", "max_range", "loss", "default_risk"}) {
-    char value[256];
+  for (const char* key : {"beams", "channels", "skip", "gamma", "head", "components", "max_range", "loss", "default_risk",
+                          "risk_calibration", "risk_calibration_fitted_on"}) {
+    char value[1024];
     std::size_t n = 0;
     CAPTURE(key);
     CHECK(view.metadata(key, value, sizeof value, n));
   }
+
+  // The card's risk calibration (weights/MODEL_CARD.md): loaded, and more cautious than the belief
+  // at the default level (the validation truths were nearer than the belief's r_0.2 more often).
+  CHECK(net->risk_calibration().knots() >= 10);
+  CHECK(net->risk_calibration().belief_level(0.2f) < 0.2f);
 
   // The corridor of the point model's test: every r_a a distance in [0, 30] m, nearer for a lower a.
   auto ws = std::make_unique<Network<S>::Workspace>();

@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
       const RiskCalibration<float> c = model->risk_calibration();
       char b[160];
       std::snprintf(b, sizeof b, ", risk %g (belief level %.4g: %s)", double(options.risk),
-                    double(options.calibrated_risk ? c.model_level(options.risk) : options.risk),
+                    double(options.calibrated_risk ? c.belief_level(options.risk) : options.risk),
                     c.identity() ? "the file has no risk_calibration"
                     : options.calibrated_risk ? "the file's risk_calibration" : "--uncalibrated-risk");
       risk = b;

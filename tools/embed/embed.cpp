@@ -140,7 +140,7 @@ bool write_network(std::FILE* f, const std::string& source, const std::string& n
     std::array<double, C::capacity> asked{}, model{};
     for (int j = 0; j < c.knots(); ++j) {
       asked[std::size_t(j)] = c.asked_knot(j);
-      model[std::size_t(j)] = c.model_knot(j);
+      model[std::size_t(j)] = c.belief_knot(j);
     }
     std::fprintf(f, "\n  hallucinate::RiskCalibration<%s>::constant(%d, ",
                  std::is_same<typename S::scalar, float>::value ? "float" : "double", c.knots());

@@ -77,7 +77,7 @@ class Model {
   py::list risk_calibration() const {
     const RiskCalibration<float> c = pool_->risk_calibration();
     py::list out;
-    for (int j = 0; j < c.knots(); ++j) out.append(py::make_tuple(c.asked_knot(j), c.model_knot(j)));
+    for (int j = 0; j < c.knots(); ++j) out.append(py::make_tuple(c.asked_knot(j), c.belief_knot(j)));
     return out;
   }
 
@@ -322,8 +322,8 @@ class Hallucinator {
     o.risk = risk;
     o.within_distance = within_distance;
     o.calibrated_risk = calibrated_risk;
-    if (model.weights().shape.head == HeadKind::point && (risk != 0.5f || within_distance != 0.0f))
-      throw py::value_error("risk and within_distance need a distributional head; this model has a point head (" +
+    if (model.weights().shape.head == HeadKind::point && (risk != 0.5f || within_distance != 0.0f || !calibrated_risk))
+      throw py::value_error("risk, within_distance and calibrated_risk need a distributional head; this model has a point head (" +
                             cli::describe(model.weights().shape) + ")");
 
     std::string error;
@@ -532,7 +532,8 @@ PYBIND11_MODULE(_core, m) {
                              "default_risk (chosen on the navigation benchmark), else 0.5 (the median)")
       .def_property_readonly("risk_calibration", &Model::risk_calibration,
                              "the file's map from an asked risk level to its belief's own (metadata risk_calibration,\n"
-                             "fitted on validation scenes): [(asked, belief level), ...], linear between them and\n"
+                             "fitted on validation scenes): [(asked, belief level), ...] as the float network holds them,\n"
+                             "linear between them and "
                              "through (0, 0) and (1, 1); [] when the file has none (the levels are the belief's)")
       .def("infer", [](Model& x, py::handle scaled, py::handle out) { return x.run(scaled, out, false, "scaled"); },
            py::arg("scaled"), py::arg("out") = py::none(),

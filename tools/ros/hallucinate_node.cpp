@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     const auto c = model->risk_calibration();
     ROS_INFO("hallucinate: %s, %s mode, risk %g (belief level %.4g), weights %s",
              hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(), double(options.risk),
-             double(calibrated_risk ? c.model_level(options.risk) : options.risk), weights.c_str());
+             double(calibrated_risk ? c.belief_level(options.risk) : options.risk), weights.c_str());
   }
   Node node(nh, private_nh, std::move(model), options);
   ros::spin();

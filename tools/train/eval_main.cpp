@@ -89,6 +89,8 @@ int run(int argc, char** argv) {
     throw Failure(weights + ": metadata max_range is not a number");
   }
   const std::string head = cli::head_option_of(meta(view, "head", ""), meta(view, "components", ""), meta(view, "channels", ""));
+  if (uncalibrated && head == "point")
+    throw Failure("--uncalibrated needs a distributional head; '" + weights + "' is a point model", 2);
   const bool pinball = meta(view, "loss", "") == "pinball";
   const bool truncated = meta(view, "loss", "") == "truncated_nll";
   double q = NAN;
@@ -99,11 +101,11 @@ int run(int argc, char** argv) {
     if (text.empty() || *end != '\0' || !(q > 0 && q < 1)) throw Failure(weights + ": metadata quantile '" + text + "' is not in (0, 1)");
   }
   const std::string csv_path = a.get("--calibration");
-  std::string csv = "split,a,model_level,all,hidden,near_hidden,beams_all,beams_hidden,beams_near_hidden\n";
-  auto csv_row = [&](const std::string& name, double level, double model_level, const train::Calibration& c,
+  std::string csv = "split,a,belief_level,all,hidden,near_hidden,beams_all,beams_hidden,beams_near_hidden\n";
+  auto csv_row = [&](const std::string& name, double level, double belief_level, const train::Calibration& c,
                      std::size_t j) {
     char b[256];
-    std::snprintf(b, sizeof b, "%s,%g,%.7g,%.6f,%.6f,%.6f,%lld,%lld,%lld\n", name.c_str(), level, model_level,
+    std::snprintf(b, sizeof b, "%s,%g,%.7g,%.6f,%.6f,%.6f,%lld,%lld,%lld\n", name.c_str(), level, belief_level,
                   c.fraction(0, j), c.fraction(1, j), c.fraction(2, j), c.beams[0], c.beams[1], c.beams[2]);
     csv += b;
   };
@@ -132,15 +134,15 @@ int run(int argc, char** argv) {
       if constexpr (is_distribution_head<typename S::head>) {
         // The asked levels a, and the belief's level the front end reads each through (risk_calibration.hpp).
         const auto grid = train::calibration_grid();
-        std::vector<double> model_levels;
+        std::vector<double> belief_levels;
         for (const double level : grid)
-          model_levels.push_back(uncalibrated ? level : double(net->risk_calibration().model_level(typename S::scalar(level))));
-        const train::Calibration c = train::evaluate_belief(*net, d, model_levels, max_range, threads, truncated);
+          belief_levels.push_back(uncalibrated ? level : double(net->risk_calibration().belief_level(typename S::scalar(level))));
+        const train::Calibration c = train::evaluate_belief(*net, d, belief_levels, max_range, threads, truncated);
         std::printf(" %s %.6f\n", truncated ? "truncated_nll" : "nll", c.mean_loss());
         for (std::size_t j = 0; j < grid.size(); ++j) {
           for (const double printed : {0.01, 0.05, 0.1, 0.5})
             if (grid[j] == printed) print_level(name, grid[j], c, j);
-          csv_row(name, grid[j], model_levels[j], c, j);
+          csv_row(name, grid[j], belief_levels[j], c, j);
         }
         print_beams(name, c);
       } else {

@@ -3,10 +3,10 @@
 file's metadata (risk_calibration, checksum re-sealed; include/hallucinate/risk_calibration.hpp).
 
 The input is `hallucinate-eval --weights W --data DIR --split val --calibration VAL.csv`: the fraction
-of validation beams whose truth is nearer than the belief's quantile, at each model level. For each
-asked level a below, the knot's model level is the one whose validation coverage is a (linear between
+of validation beams whose truth is nearer than the belief's quantile, at each of its levels. For each
+asked level a below, the knot's belief level is the one whose validation coverage is a (linear between
 the CSV's levels). An asked level outside the coverage the CSV reaches gets no knot: the map runs on
-to (0, 0) or (1, 1) there. The CSV's model_level column is the belief's own level, so a file that
+to (0, 0) or (1, 1) there. The CSV's belief_level column is the belief's own level, so a file that
 already has a calibration is fitted afresh from its raw curve, not on top of the old map.
 
 Fit on validation scenes only: the test and held-out splits are where the map is judged
@@ -17,7 +17,9 @@ Fit on validation scenes only: the test and held-out splits are where the map is
 import argparse
 import csv
 import os
+import struct
 import sys
+import tempfile
 
 import numpy as np
 
@@ -30,8 +32,8 @@ ASKED = (0.001, 0.002, 0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.25
 CAPACITY = 32  # RiskCalibration::capacity
 
 
-def model_curve(path, split):
-    """(model levels, coverage of all beams) of one split, rising in the level."""
+def belief_curve(path, split):
+    """(belief levels, coverage of all beams) of one split, rising in the level."""
     levels, coverage = [], []
     try:
         with open(path, newline="") as f:
@@ -40,14 +42,14 @@ def model_curve(path, split):
             if missing:
                 sys.exit(f"fit_risk_calibration.py: error: {path}: not a hallucinate-eval --calibration CSV "
                          f"(no {', '.join(sorted(missing))} column)")
-            level_column = "model_level" if "model_level" in reader.fieldnames else "a"
+            level_column = "belief_level" if "belief_level" in reader.fieldnames else "a"
             splits = set()
             for r in reader:
                 splits.add(r["split"])
                 if r["split"] == split:
                     levels.append(float(r[level_column]))
                     coverage.append(float(r["all"]))
-    except (OSError, ValueError) as e:
+    except (OSError, ValueError, KeyError, TypeError) as e:
         sys.exit(f"fit_risk_calibration.py: error: {path}: {e}")
     if not levels:
         sys.exit(f"fit_risk_calibration.py: error: {path}: no split '{split}' (it has {', '.join(sorted(splits))})")
@@ -63,13 +65,16 @@ def model_curve(path, split):
 
 
 def knots(levels, coverage):
-    """(asked, model) pairs, both strictly rising, for the asked levels the coverage reaches."""
+    """(asked, belief level) pairs, both strictly rising as written (5 significant digits), for the
+    asked levels the coverage reaches."""
+    # Where the coverage is flat over several levels, the lowest of them: np.interp needs rising x.
+    coverage, first = np.unique(coverage, return_index=True)
+    levels = levels[first]
     out = []
     for a in ASKED:
         if a < coverage[0] or a > coverage[-1]:
             continue
-        # The lowest model level whose coverage reaches a (coverage may be flat over a few levels).
-        m = float(np.interp(a, coverage, levels))
+        m = float(f"{float(np.interp(a, coverage, levels)):.5g}")
         if 0 < m < 1 and (not out or m > out[-1][1]):
             out.append((a, m))
     return out[:CAPACITY]
@@ -82,22 +87,37 @@ def main():
     p.add_argument("--weights", required=True)
     p.add_argument("--out", help="default: rewrite --weights in place")
     a = p.parse_args()
-    levels, coverage = model_curve(a.csv, a.split)
+    levels, coverage = belief_curve(a.csv, a.split)
     pairs = knots(levels, coverage)
     if not pairs:
         sys.exit(f"fit_risk_calibration.py: error: {a.csv}: the coverage of split '{a.split}' reaches none of the asked levels")
     try:
         tensors, meta = load_file(a.weights)
-    except (OSError, ValueError) as e:
+    except (OSError, ValueError, struct.error) as e:
         sys.exit(f"fit_risk_calibration.py: error: {a.weights}: {e}")
     if meta.get("head", "point") == "point":
         sys.exit(f"fit_risk_calibration.py: error: {a.weights}: a point head has no risk levels to calibrate")
-    meta["risk_calibration"] = ",".join(f"{x:g}:{m:.5g}" for x, m in pairs)
+    meta["risk_calibration"] = ",".join(f"{x:g}:{m:g}" for x, m in pairs)
     meta["risk_calibration_fitted_on"] = f"{os.path.basename(a.csv)}: split {a.split}, all beams"
-    save_file(tensors, a.out or a.weights, metadata=meta)
+    out = a.out or a.weights
+    # Written beside the target and renamed over it, so that a failed write leaves the file as it was.
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".fit_risk_calibration.", suffix=".safetensors",
+                                   dir=os.path.dirname(os.path.abspath(out)))
+        os.close(fd)
+        save_file(tensors, tmp, metadata=meta)
+        os.replace(tmp, out)
+    except OSError as e:
+        if tmp and os.path.exists(tmp):
+            os.unlink(tmp)
+        sys.exit(f"fit_risk_calibration.py: error: cannot write {out}: {e.strerror or e}")
     for x, m in pairs:
-        print(f"asked {x:g} -> model level {m:.5g}")
-    print(f"risk_calibration ({len(pairs)} knots) -> {a.out or a.weights}")
+        print(f"asked {x:g} -> belief level {m:g}")
+    print(f"risk_calibration ({len(pairs)} knots) -> {out}")
+    if "default_risk" in meta:
+        print(f"default_risk {meta['default_risk']} kept: an asked level now; choose it again with choose_risk.py "
+              "on a benchmark run of this file")
 
 
 if __name__ == "__main__":

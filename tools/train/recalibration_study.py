@@ -6,8 +6,8 @@ fitted on validation data, asked level a -> the model level m whose validation c
 fix that on data like the validation scenes; this measures how much of it carries over to other
 splits (tools/train/fit_risk_calibration.py then writes the map into the weights file). Inputs are
 hallucinate-eval --calibration CSVs: every split's coverage at the levels 0.001 .. 0.009 and 0.01 ..
-0.99, each with the belief's own level in column model_level (before session 13 from 0.01 only,
-before session 14 without model_level). A model level below the grid's first cannot be read off
+0.99, each with the belief's own level in column belief_level (before session 13 from 0.01 only,
+before session 14 without belief_level). A model level below the grid's first cannot be read off
 the CSVs: such rows say so instead of guessing.
 
   usage: recalibration_study.py --fit VAL.csv [--fit-split val] OTHER.csv ...
@@ -31,7 +31,7 @@ def curves(path):
             if missing:
                 sys.exit(f"error: {path}: not a hallucinate-eval --calibration CSV (no {', '.join(sorted(missing))} column)")
             # The belief's own level (a file with a risk_calibration reads each a at another level).
-            level = "model_level" if "model_level" in reader.fieldnames else "a"
+            level = "belief_level" if "belief_level" in reader.fieldnames else "a"
             for r in reader:
                 a, c, h = out.setdefault(r["split"], ([], [], []))
                 a.append(float(r[level]))

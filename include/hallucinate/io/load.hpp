@@ -331,7 +331,10 @@ Status load_safetensors(const void* bytes, std::size_t size, Network<S>& net,
   // Commit: nothing below can fail.
   detail::fold_batchnorm<S>(found, settings.bn_eps, &net);
   NetworkWriter::set_max_range(net, static_cast<typename S::scalar>(settings.max_range));
-  NetworkWriter::set_risk_calibration(net, settings.risk_calibration.template as<typename S::scalar>());
+  NetworkWriter::set_risk_calibration(
+      net, settings.risk_knots > 0
+               ? RiskCalibration<typename S::scalar>::constant(settings.risk_knots, settings.risk_asked, settings.risk_belief)
+               : RiskCalibration<typename S::scalar>{});  // checked in check_metadata
   NetworkWriter::set_loaded(net, true);
   return Status::success();
 }

@@ -4,8 +4,8 @@
 // gamma ("2", "1/2", "0.5"), head ("point" | "laplace" | "laplace_mixture", head.hpp), components
 // (a mixture's K), max_range (metres), bn_eps, crc32 (the integrity checksum, below), weight_storage
 // ("fp16" | "int8": the folded layers in that storage, io/load.hpp; absent: the PyTorch state_dict),
-// risk_calibration ("0.01:0.0036,0.05:0.0323,...": a distributional head's knots, asked level:model
-// level, risk_calibration.hpp). Other keys (provenance, default_risk, ...) are free-form.
+// risk_calibration ("0.01:0.0036,0.05:0.0323,...": a distributional head's knots, asked level:belief
+// level, at most 1023 characters; risk_calibration.hpp). Other keys (provenance, default_risk, ...) are free-form.
 #pragma once
 
 #include <charconv>
@@ -168,14 +168,16 @@ inline Status seal_checksum(unsigned char* bytes, std::size_t size) noexcept {
 struct RuntimeSettings {
   double max_range = 30.0;
   double bn_eps = 1e-5;
-  RiskCalibration<double> risk_calibration;  // the identity unless the file gives knots
+  // A distributional head's risk calibration knots (risk_calibration.hpp); none: the identity.
+  int risk_knots = 0;
+  RiskCalibration<double>::Knots risk_asked{}, risk_belief{};
 };
 
 template <class S>
 Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) noexcept {
   // The checksum first: a damaged file is reported as damaged, not by whichever field the damage hit.
   if (Status c = verify_checksum(file); !c) return c;
-  char value[1024];  // a risk_calibration of 32 knots fits
+  char value[1024];  // a risk_calibration of 32 knots at 9 significant digits fits
   std::size_t length = 0;
   // A known key must appear at most once (readers differ on which duplicate wins) and fit the buffer
   // (a value cut short must not read as an absent key).
@@ -321,21 +323,23 @@ Status check_metadata(const SafetensorsView& file, RuntimeSettings& settings) no
       return Status::error(StatusCode::bad_metadata, "metadata 'bn_eps' = '%s' is not a positive number", value);
   }
   if (get("risk_calibration")) {
-    using T = typename S::scalar;
-    constexpr int capacity = RiskCalibration<T>::capacity;
-    if (!is_distribution_head<typename S::head>)
+    using C = RiskCalibration<typename S::scalar>;
+    if constexpr (!is_distribution_head<typename S::head>) {
       return Status::error(StatusCode::metadata_mismatch,
                            "metadata 'risk_calibration' is given but a point head has no risk levels");
-    double asked[capacity], model[capacity];
-    int n = 0;
-    if (!detail::parse_number_pairs(text(), asked, model, capacity, n))
-      return Status::error(StatusCode::bad_metadata,
-                           "metadata 'risk_calibration' is not up to %d pairs 'asked:model' of numbers, comma-separated",
-                           capacity);
-    // Checked in the network's own scalar type, then kept in double.
-    RiskCalibration<T> in_scalar;
-    if (Status c = RiskCalibration<T>::from_knots(asked, model, n, in_scalar); !c) return c;
-    RiskCalibration<double>::from_knots(asked, model, n, settings.risk_calibration);
+    } else {
+      int n = 0;
+      if (!detail::parse_number_pairs(text(), settings.risk_asked.data(), settings.risk_belief.data(), C::capacity, n))
+        return Status::error(StatusCode::bad_metadata,
+                             "metadata 'risk_calibration' is not up to %d pairs 'asked:belief' of numbers, comma-separated",
+                             C::capacity);
+      const typename C::Check c = C::first_bad_knot(n, settings.risk_asked, settings.risk_belief);
+      if (c.fault != C::Fault::none) {
+        C probe;
+        return C::from_knots(settings.risk_asked.data(), settings.risk_belief.data(), n, probe);  // its message
+      }
+      settings.risk_knots = n;
+    }
   }
   return bad;
 }

@@ -299,11 +299,11 @@ class Hallucinator {
         return Status::error(StatusCode::bad_argument, "within_distance %g m: must be finite and >= 0 (0: off)",
                              double(o.within_distance));
     } else {
-      if (o.risk != 0.5f || o.within_distance != 0.0f)
+      if (o.risk != 0.5f || o.within_distance != 0.0f || !o.calibrated_risk)
         return Status::error(StatusCode::bad_argument,
-                             "risk %g, within_distance %g: a point head gives one range per beam; a risk level "
+                             "risk %g, within_distance %g%s: a point head gives one range per beam; a risk level "
                              "needs a distributional head (LaplaceHead, LaplaceMixtureHead)",
-                             double(o.risk), double(o.within_distance));
+                             double(o.risk), double(o.within_distance), o.calibrated_risk ? "" : ", calibrated_risk false");
     }
     int total = 0;
     for (int l = 0; l < count; ++l) {
@@ -390,12 +390,13 @@ class Hallucinator {
                   "hallucinate: a distributional head runs on one core for now (SecondCore splits point heads)");
     auto& b = ws.belief_;
     net_->infer_belief(in, b.belief, ws.net_);
+    // Read here, not in configure(): the network may be loaded after it.
     const RiskCalibration<scalar>& c = net_->risk_calibration();
     const scalar a = scalar(options_.risk);
-    quantile(b.belief, options_.calibrated_risk ? c.model_level(a) : a, range);
+    quantile(b.belief, options_.calibrated_risk ? c.belief_level(a) : a, range);
     spread(b.belief, spread_out);
     probability_within(b.belief, scalar(options_.within_distance) / net_->max_range(), within);
-    if (options_.calibrated_risk) c.asked_levels(within, std::size_t(Net::beams));
+    if (options_.calibrated_risk && options_.within_distance > 0.0f) c.asked_levels(within, std::size_t(Net::beams));
   }
 
   template <class Cores>

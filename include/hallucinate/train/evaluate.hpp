@@ -71,9 +71,10 @@ Score evaluate(const Network<S>& net, const Dataset<float>& data, int threads = 
   return s;
 }
 
-// Calibration: for each level a, the fraction of beams whose true range is nearer than the range
-// r_a the network gives for that level (a distributional head's a-quantile, hallucinate_at_risk; a
-// point model's output, whose level is the pinball q it was trained at). A calibrated model has
+// Calibration: for each level, the fraction of beams whose true range is nearer than the range the
+// network gives for it (a distributional head's quantile at that belief level: a caller reading a
+// file's risk calibration passes the levels it maps the asked ones to; a point model's output, whose
+// level is the pinball q it was trained at). A calibrated model has
 // fraction a. Counted over all beams, over the beams with a hidden obstacle (the laser reads more
 // than hidden_margin_m beyond the truth: the navigation benchmark's near_miss_margin,
 // tools/navbench/rules.hpp) and over the hidden beams whose truth is within near_range_m (its

@@ -21,8 +21,8 @@
 #pragma once
 
 #include <cmath>
-#include <stdexcept>
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -46,7 +46,6 @@ inline const char* loss_name(LossKind k) noexcept {
                                         : "automatic";
 }
 
-// The likelihood losses, which need a belief.
 // The losses a caller may name, in the order messages list them; loss_kind_of reads loss_name back.
 inline constexpr LossKind named_losses[] = {LossKind::rmsle, LossKind::nll, LossKind::truncated_nll, LossKind::pinball};
 inline bool loss_kind_of(std::string_view name, LossKind& out) noexcept {
@@ -65,6 +64,7 @@ inline std::string named_losses_text() {
   return t;
 }
 
+// The likelihood losses, which need a belief.
 inline bool is_likelihood(LossKind k) noexcept { return k == LossKind::nll || k == LossKind::truncated_nll; }
 
 // The loss a head trains with: `automatic` resolved, and a loss the head cannot use refused.
