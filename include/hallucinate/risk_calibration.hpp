@@ -60,9 +60,12 @@ class RiskCalibration {
 
   // From n knots (asked[j], belief[j]); on an error `out` is left as it was.
   static Status from_knots(const double* asked, const double* belief, int n, RiskCalibration& out) noexcept {
+    // The count first: `asked` and `belief` hold n values, which may be fewer than capacity.
+    if (n < 1 || n > capacity)
+      return Status::error(StatusCode::bad_metadata, "risk_calibration: %d knots; 1 to %d expected", n, capacity);
     if (asked == nullptr || belief == nullptr) return Status::error(StatusCode::bad_argument, "risk_calibration: no knots given");
     Knots a{}, m{};
-    for (int j = 0; j < n && j < capacity; ++j) {
+    for (int j = 0; j < n; ++j) {
       a[at(j)] = asked[j];
       m[at(j)] = belief[j];
     }

@@ -175,7 +175,7 @@ TEST_CASE("process() with a mixture head allocates nothing") {
 }
 
 // Weights with a risk calibration (risk_calibration.hpp): asking for a fuses the belief's r at the
-// model level the map gives, and P(within) reads through the inverse map; calibrated_risk = false
+// belief level the map gives, and P(within) reads through the inverse map; calibrated_risk = false
 // gives the belief's own levels.
 TEST_CASE_TEMPLATE("a calibrated network: risk a fuses r at the mapped level, P(within) the inverse", S, LaplaceSpec,
                    MixtureSpec) {

@@ -66,7 +66,7 @@ def main():
             check("default_risk 0.2 kept" in p.stdout, f"no note about the kept default_risk: {p.stdout!r}")
 
         # A curve so steep that asked 0.3 and 0.4 read as one belief level once written to 5 digits.
-        levels = [0.01, 0.5, 0.5000001, 0.99]
+        levels = [0.01, 0.5, 0.500004, 0.99]
         coverage = [0.01, 0.2, 0.6, 0.99]
         p, knots = fit(d, levels, coverage)
         check(knots is not None, f"steep fit failed: {p.stderr if p else ''}")
