@@ -14,16 +14,11 @@ import torch
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
+sys.path.insert(0, HERE)
+from cli_check import check, failures  # noqa: E402
 from hallucinate_ref import load_file, save_file  # noqa: E402
 
 FIT = os.path.join(HERE, "..", "..", "tools", "train", "fit_risk_calibration.py")
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
 
 
 def write_csv(path, levels, coverage, split="val"):
