@@ -9,7 +9,8 @@ validated by, or its --calibration CSV lacks the grid; a pinball model's evaluat
 level's calibration; tools/train/reliability.py does not draw the diagram; a risk calibration
 fitted by tools/train/fit_risk_calibration.py on the validation split does not give that split's
 coverage back at its knots through hallucinate-eval, or --uncalibrated does not undo it, or the fit
-does not refuse a point model."""
+does not refuse a point model; a model fine-tuned from the shipped file (or resumed) does not keep
+its default_risk and risk calibration, or one started from a point model has any."""
 import argparse
 import csv
 import os
@@ -206,6 +207,28 @@ def main():
         _, again = load_file(out("again.safetensors"))
         check(again.get("head") == started.get("head") and again.get("components") == started.get("components"),
               f"--init without --head: head {again.get('head')}/{again.get('components')}, the file's {started.get('head')}/{started.get('components')}")
+    # 6. A fine-tuned copy keeps its base's risk levels (default_risk, risk_calibration), so it runs
+    #    at the level the base was chosen at, not at the median; a --resume keeps them too. A model
+    #    started from a point model has none to keep.
+    shipped = os.path.join(HERE, "..", "..", "weights", "default.safetensors")
+    _, base = load_file(shipped)
+    for key in ("default_risk", "risk_calibration"):
+        check(key in base, f"the shipped file lacks {key}: this check needs it")
+    tuned = out("tuned.safetensors")
+    p = run([a.train, "--data", data, "--epochs", "1", "--init", shipped, "--out", tuned])
+    check("kept" in p.stdout and "risk levels" in p.stdout, f"fine-tuning does not say it kept the risk levels: {p.stdout!r}")
+    p = run([a.train, "--data", data, "--quiet", "--epochs", "2", "--head", "mixture2_deep", "--resume", "--checkpoint", tuned + ".ckpt", "--out",
+             out("tuned_resumed.safetensors")])
+    for name in ("tuned.safetensors", "tuned_resumed.safetensors"):
+        if not os.path.exists(out(name)):
+            continue
+        _, m = load_file(out(name))
+        for key in ("default_risk", "default_risk_chosen_on", "risk_calibration", "risk_calibration_fitted_on"):
+            check(m.get(key) == base.get(key), f"{name}: {key} = {m.get(key)!r}, the base's {base.get(key)!r}")
+        check(m.get("risk_levels_from") == shipped, f"{name}: risk_levels_from = {m.get('risk_levels_from')!r}")
+    _, from_point = load_file(out("mixture.safetensors"))
+    check(not any(k in from_point for k in ("default_risk", "risk_calibration", "risk_levels_from")),
+          f"a mixture started from a point model has risk levels: {sorted(from_point)}")
     if failures:
         print(f"{len(failures)} failure(s)")
         sys.exit(1)

@@ -4,7 +4,10 @@
 # the paper's per-frame camera labels and with the labels accumulated over the drive, beside
 # references fine-tuned on the exact truth; every model measured on unseen scans of the driven rooms
 # (test_building) and of rooms never driven (test_sister), fused at its default risk level through
-# the scan front end (hallucinate-navbench --pairs: RMSLE, near miss, near phantom).
+# the scan front end (hallucinate-navbench --pairs: RMSLE, near miss, near phantom). Fine-tuned copies
+# keep the base's risk levels (hallucinate-train --init), so every model runs at the base's default a.
+# Also 2- and 5-minute drives (STUDY_SHORT_MINUTES, default "2 5"); WORK/finetune_gap.md: the share of
+# the gap to the fully supervised reference each copy closes.
 #   usage: bash tools/train/finetune_study.sh BUILD WORK     (writes WORK/finetune_study.md)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -21,6 +24,12 @@ train=$build/tools/train/hallucinate-train
 "$label" "$work/drive" --out "$work/labels_per_frame" | tee "$work/labels_per_frame.txt"
 "$label" "$work/drive" --out "$work/labels_accumulated" --accumulate 60 | tee "$work/labels_accumulated.txt"
 "$label" "$work/drive" --out "$work/labels_truth" --labels truth
+# Shorter drives (the same rooms, the same time in each), labelled as finetune.sh labels them.
+short_minutes=${STUDY_SHORT_MINUTES:-2 5}
+for m in $short_minutes; do
+  "$sim" record --recipe "$recipe" --split building --minutes "$m" --out "$work/drive_${m}min" --quiet
+  "$label" "$work/drive_${m}min" --out "$work/labels_accumulated_${m}min" --accumulate 60 | tee "$work/labels_accumulated_${m}min.txt"
+done
 finetune() {  # NAME DATA LR EPOCHS
   "$train" --train-x "$2/train_x.npy" --train-y "$2/train_y.npy" --train-mask "$2/train_mask.npy" --init "$base" \
     --lr "$3" --epochs "$4" --threads 2 --quiet --out "$work/models/$1.safetensors"
@@ -29,12 +38,16 @@ finetune per_frame "$work/labels_per_frame" 3e-5 3
 finetune accumulated "$work/labels_accumulated" 3e-5 3
 finetune accumulated_1e-4 "$work/labels_accumulated" 1e-4 3
 finetune truth_drive "$work/labels_truth" 1e-4 3
+for m in $short_minutes; do finetune "accumulated_${m}min" "$work/labels_accumulated_${m}min" 3e-5 3; done
 # The exact truth on 24,000 scans of the same rooms (not a drive: random poses).
 "$train" --train-x "$work/building/train_full_x.npy" --train-y "$work/building/train_full_y.npy" --init "$base" \
   --lr 1e-4 --epochs 3 --threads 2 --quiet --out "$work/models/truth_full.safetensors"
 rows=()
-for m in per_frame accumulated accumulated_1e-4 truth_drive truth_full; do
+for m in per_frame $(for m in $short_minutes; do echo "accumulated_${m}min"; done) accumulated accumulated_1e-4 truth_drive truth_full; do
   rows+=(--weights "$work/models/$m.safetensors" --name "$m")
 done
 "$build/tools/navbench/hallucinate-navbench" "${rows[@]}" --pairs "$work/building/test_building" \
   --pairs "$work/building/test_sister" --markdown "$work/finetune_study.md"
+# The share of the gap between the base and each fully supervised reference that every copy closes.
+/usr/bin/python3 "$root/tools/train/finetune_gap.py" "$work/finetune_study.md" --base "shipped model" --reference truth_drive --reference truth_full |
+  tee "$work/finetune_gap.md"

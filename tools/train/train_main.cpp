@@ -34,7 +34,8 @@ const char* usage =
     "validation loss of the same kind. --init from a point model starts a laplace/mixture2 model from\n"
     "it. mixture2_deep: the mixture on DeepMixtureSpec (five levels, channels 16,32,64,128,256), trained\n"
     "from scratch. With --init and no --head, the head is the\n"
-    "file's (fine-tuning). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
+    "file's (fine-tuning), and OUT keeps the file's default_risk and risk_calibration (a starting point:\n"
+    "fit them again with tools/train/fit_risk_calibration.py and choose_risk.py). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
     "expected to take as long as the last): a robot's training budget. --lr-schedule cosine: each epoch's\n"
     "rate falls from --lr towards --lr-final over --epochs (PyTorch's CosineAnnealingLR, T_max = epochs);\n"
     "--lr-hold H lays that cosine over the last --epochs - H epochs instead: the first H + 1 run at --lr.\n";
@@ -67,7 +68,7 @@ train::Dataset<float> load(const std::string& x, const std::string& y, const std
 }
 
 std::string meta_or(const io::SafetensorsView& f, const char* key, const std::string& fallback) {
-  char buf[256];
+  char buf[2048];  // longer than any value the loader takes (io/metadata.hpp), a risk_calibration too
   std::size_t n = 0;
   return f.metadata(key, buf, sizeof buf, n) ? std::string(buf, n) : fallback;
 }
@@ -125,6 +126,36 @@ void init_from_file(const Settings& st, train::Parameters<S>& p) {
                   st.head + " model starts from a " + st.head + (st.head == "point" ? "" : " or a point") + " model");
   const Status s = train::read_state_dict(f->view, p);
   if (!s) throw Failure(st.init + ": " + s.message());
+}
+
+// A fine-tuned copy keeps its base's risk levels: the default_risk its card chose and the risk
+// calibration (asked level -> the belief's own). Without them it would run at the belief's median
+// instead of the level the base was chosen at, and a comparison with the base would mostly measure
+// that. Fine-tuning moves the belief, so they are where to start, not a fit: the file says whence
+// they came, and fit_risk_calibration.py / choose_risk.py fit them again. A --resume takes them
+// from the checkpoint, which carries this run's metadata.
+const char* const risk_level_keys[] = {"default_risk", "default_risk_chosen_on", "risk_calibration",
+                                       "risk_calibration_fitted_on", "risk_levels_from"};
+
+void inherit_risk_levels(const Settings& st, train::Metadata& meta) {
+  const std::string& from = st.resume ? st.checkpoint : st.init;
+  if (from.empty()) return;
+  auto f = open_safetensors(from);
+  if (!st.resume && cli::head_option_of(meta_or(f->view, "head", ""), meta_or(f->view, "components", ""),
+                                        meta_or(f->view, "channels", "")) != st.head)
+    return;  // a point model has no risk levels to give
+  for (const char* key : risk_level_keys) {
+    const std::string v = meta_or(f->view, key, "");
+    if (!v.empty()) meta[key] = v;
+  }
+  if (!st.resume && (meta.count("default_risk") || meta.count("risk_calibration"))) {
+    if (!meta.count("risk_levels_from")) meta["risk_levels_from"] = st.init;
+    if (!st.quiet)
+      std::printf("kept %s's risk levels (default_risk %s, %s): fit them again on this data with "
+                  "tools/train/fit_risk_calibration.py and choose_risk.py\n",
+                  st.init.c_str(), meta.count("default_risk") ? meta["default_risk"].c_str() : "none",
+                  meta.count("risk_calibration") ? "a risk calibration" : "no risk calibration");
+  }
 }
 
 template <class S>
@@ -186,6 +217,7 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
   }
   meta["threads"] = std::to_string(st.options.threads);
   if (!st.init.empty()) meta["init"] = st.init;
+  if constexpr (is_distribution_head<typename S::head>) inherit_risk_levels(st, meta);
   if (!st.train_mask.empty()) meta["label_mask"] = st.train_mask;
   if (st.options.loss.kind != train::LossKind::rmsle) meta["loss"] = train::loss_name(st.options.loss.kind);
   if (st.options.loss.kind == train::LossKind::pinball) meta["quantile"] = quantile_text(st);
