@@ -3,6 +3,8 @@
 for skip {none, add} x gamma {1/2, 2} and float64/float32, a starting state_dict, batches of scaled
 scans and targets (y <= x), the RMSLE loss and every parameter's gradient on the first batch, the
 running statistics after that forward pass, and the state_dict after 10 Adam steps (one batch each).
+Each configuration also as NAME_frozen: trained with every BatchNorm in eval mode (normalising by the
+running statistics, which stay as they are: hallucinate-train --frozen-statistics).
 
     /usr/bin/python3 python/make_train_goldens.py --out build/golden/train
 """
@@ -69,11 +71,14 @@ def main():
         start(base, gen)
         xs, ys = zip(*(scenes(gen, BATCH, base.beams) for _ in range(STEPS)))
         # float32 starts from the same numbers as float64 (rounded), so the two can be compared.
-        for dname, dtype in DTYPES.items():
-            name = f"authors_{skip}_{gname}_{dname}"
+        for (dname, dtype), frozen in [(d, f) for f in (False, True) for d in DTYPES.items()]:
+            name = f"authors_{skip}_{gname}_{dname}" + ("_frozen" if frozen else "")
             model = make_model("authors", skip=skip, gamma=gamma).to(dtype)
             model.load_state_dict(base.state_dict())
             model.train()
+            if frozen:
+                for bn in model.bns:
+                    bn.eval()
             x, y = torch.stack(xs).to(dtype), torch.stack(ys).to(dtype)
             meta = model.metadata(provenance="python/make_train_goldens.py", config=name)
             save_file(model.state_dict(), os.path.join(args.out, name + ".start.safetensors"), meta)

@@ -10,7 +10,8 @@ level's calibration; tools/train/reliability.py does not draw the diagram; a ris
 fitted by tools/train/fit_risk_calibration.py on the validation split does not give that split's
 coverage back at its knots through hallucinate-eval, or --uncalibrated does not undo it, or the fit
 does not refuse a point model; a model fine-tuned from the shipped file (or resumed) does not keep
-its default_risk and risk calibration, or one started from a point model has any."""
+its default_risk and risk calibration, or one started from a point model has any; --frozen-statistics
+is taken from scratch, changes the running statistics, moves no weight, or a resume ignores it."""
 import argparse
 import csv
 import os
@@ -19,6 +20,7 @@ import subprocess
 import sys
 
 import numpy as np
+import torch
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
@@ -193,6 +195,7 @@ def main():
         (["--head", "mixture2", "--init", out("laplace.safetensors")], 1, "is a laplace model"),
         (["--head", "point", "--init", out("mixture.safetensors")], 1, "is a mixture2 model"),
         (["--head", "laplace", "--init", os.path.join(data, "train_x.npy")], 1, "train_x.npy"),
+        (["--head", "mixture2", "--frozen-statistics"], 2, "--init file"),
     ]
     for i, (extra, code, words) in enumerate(cases):
         name = out(f"bad{i}.safetensors")
@@ -226,6 +229,25 @@ def main():
         for key in ("default_risk", "default_risk_chosen_on", "risk_calibration", "risk_calibration_fitted_on"):
             check(m.get(key) == base.get(key), f"{name}: {key} = {m.get(key)!r}, the base's {base.get(key)!r}")
         check(m.get("risk_levels_from") == shipped, f"{name}: risk_levels_from = {m.get('risk_levels_from')!r}")
+    # 7. --frozen-statistics: the copy's BatchNorm running statistics are the base's, bit for bit,
+    #    while its weights moved; without it they move. A resume must say the same.
+    base_tensors, _ = load_file(shipped)
+    frozen = out("frozen.safetensors")
+    run([a.train, "--data", data, "--quiet", "--epochs", "1", "--init", shipped, "--frozen-statistics", "--out", frozen])
+    if os.path.exists(frozen) and os.path.exists(tuned):
+        for name, want_same in ((frozen, True), (tuned, False)):
+            t, m = load_file(name)
+            stats = [k for k in t if "running_" in k]
+            same = all(torch.equal(t[k], base_tensors[k]) for k in stats)
+            check(stats and same == want_same,
+                  f"{os.path.basename(name)}: running statistics {'equal to' if same else 'not'} the base's")
+            moved = any(not torch.equal(t[k], base_tensors[k]) for k in t if k.endswith(".weight"))
+            check(moved, f"{os.path.basename(name)}: no weight moved")
+            check((m.get("batchnorm") == "frozen statistics") == want_same, f"{os.path.basename(name)}: batchnorm = {m.get('batchnorm')!r}")
+        p = run([a.train, "--data", data, "--quiet", "--epochs", "2", "--head", "mixture2_deep", "--resume", "--checkpoint",
+                 frozen + ".ckpt", "--out", out("frozen_resumed.safetensors")], expect=1)
+        check("--frozen-statistics" in p.stderr and p.stderr.count("\n") == 1,
+              f"resuming a frozen run without the flag: {p.stderr!r}")
     _, from_point = load_file(out("mixture.safetensors"))
     check(not any(k in from_point for k in ("default_risk", "risk_calibration", "risk_levels_from")),
           f"a mixture started from a point model has risk levels: {sorted(from_point)}")

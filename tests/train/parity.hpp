@@ -84,7 +84,8 @@ std::vector<typename S::scalar> batch(const File& f, const char* name, int index
 }
 
 template <class S>
-void check_gradients(const std::string& dir, const std::string& name, int threads, train::Loss objective = {}) {
+void check_gradients(const std::string& dir, const std::string& name, int threads, train::Loss objective = {},
+                     bool frozen_statistics = false) {
   CAPTURE(name);
   CAPTURE(threads);
   train::Parameters<S> p;
@@ -92,7 +93,7 @@ void check_gradients(const std::string& dir, const std::string& name, int thread
   File batches(test::golden(dir + "/" + name + ".batches.safetensors"));
   File grads(test::golden(dir + "/" + name + ".grads.safetensors"));
   train::WorkerPool pool(threads);
-  train::Backprop<S> bp(p, pool, 32, 1e-5, objective);
+  train::Backprop<S> bp(p, pool, 32, 1e-5, objective, frozen_statistics);
   const auto x = batch<S>(batches, "x", 0), y = batch<S>(batches, "y", 0);
   const double loss = bp.forward_backward(x.data(), y.data(), 32);
   const double torch_loss = grads.tensor("loss")[0];
@@ -105,7 +106,8 @@ void check_gradients(const std::string& dir, const std::string& name, int thread
   for (const auto& [key, values] : ours) {
     CAPTURE(key);
     if (key.find("running") != std::string::npos) {
-      // The forward pass moved the running statistics as PyTorch's train-mode forward does.
+      // The forward pass moved the running statistics as PyTorch's train-mode forward does (frozen:
+      // left them, as its eval-mode BatchNorm does).
       const auto& mine = std::find_if(after.begin(), after.end(), [&](const auto& e) { return e.first == key; })->second;
       const auto theirs = grads.tensor("after." + key);
       CHECK(max_diff(mine, theirs) <= 1e-5 * std::max(1.0, max_abs(theirs)));
@@ -115,8 +117,9 @@ void check_gradients(const std::string& dir, const std::string& name, int thread
     const auto theirs = grads.tensor("grad." + key);
     // A convolution bias feeding a BatchNorm has gradient 0 in exact arithmetic (the batch mean
     // removes it); PyTorch's value is rounding noise, so its scale is the layer's weight gradient.
+    // Frozen statistics do not remove it: there it is a gradient like any other.
     double scale = max_abs(theirs);
-    if (key.rfind("convs.", 0) == 0 && key.size() > 5 && key.compare(key.size() - 5, 5, ".bias") == 0)
+    if (!frozen_statistics && key.rfind("convs.", 0) == 0 && key.size() > 5 && key.compare(key.size() - 5, 5, ".bias") == 0)
       scale = max_abs(grads.tensor("grad." + key.substr(0, key.size() - 5) + ".weight"));
     REQUIRE(scale > 0);
     CHECK(max_diff(values, theirs) <= 1e-4 * scale);
@@ -124,7 +127,8 @@ void check_gradients(const std::string& dir, const std::string& name, int thread
 }
 
 template <class S>
-void check_adam(const std::string& dir, const std::string& name, int threads, train::Loss objective = {}) {
+void check_adam(const std::string& dir, const std::string& name, int threads, train::Loss objective = {},
+                bool frozen_statistics = false) {
   CAPTURE(name);
   CAPTURE(threads);
   train::Parameters<S> p;
@@ -132,7 +136,7 @@ void check_adam(const std::string& dir, const std::string& name, int threads, tr
   File batches(test::golden(dir + "/" + name + ".batches.safetensors"));
   File final_state(test::golden(dir + "/" + name + ".adam.safetensors"));
   train::WorkerPool pool(threads);
-  train::Backprop<S> bp(p, pool, 32, 1e-5, objective);
+  train::Backprop<S> bp(p, pool, 32, 1e-5, objective, frozen_statistics);
   train::Adam<typename S::scalar> adam;
   adam.resize(p.values.size());
   const auto losses = final_state.tensor("losses");

@@ -1,6 +1,7 @@
 // The C++ trainer against PyTorch (goldens from python/make_train_goldens.py): the loss and every
 // parameter gradient on one batch, the running statistics after it, and the whole state_dict after
-// 10 Adam steps, for skip {none, add} x gamma {1/2, 2}, on 1 and 2 threads. Gradients are checked in
+// 10 Adam steps, for skip {none, add} x gamma {1/2, 2}, on 1 and 2 threads, with the BatchNorms
+// normalising by the batch (train mode) and by their running statistics (frozen: fine-tuning). Gradients are checked in
 // float64 and float32; Adam trajectories in float64 only: after 10 steps PyTorch's own float32 run is
 // up to 1e-2 away from its float64 run (Adam turns rounding noise in the BatchNorm-cancelled conv
 // biases into learning-rate-sized steps), so float32 trajectories cannot agree to 1e-4 with anything.
@@ -19,6 +20,10 @@ void all_checks(const std::string& config) {
     check_gradients<F64>("train", config + "_f64", threads);
     check_gradients<F32>("train", config + "_f32", threads);
     check_adam<F64>("train", config + "_f64", threads);
+    // Fine-tuning with every BatchNorm normalising by its running statistics (--frozen-statistics).
+    check_gradients<F64>("train", config + "_f64_frozen", threads, {}, true);
+    check_gradients<F32>("train", config + "_f32_frozen", threads, {}, true);
+    check_adam<F64>("train", config + "_f64_frozen", threads, {}, true);
   }
 }
 }  // namespace

@@ -6,8 +6,10 @@
 #    never saw is unlabelled (label mask 0) and teaches nothing.
 # 2. hallucinate-train: BASE (default: the shipped model, weights/default.safetensors) trained on the
 #    labelled beams for FINETUNE_EPOCHS epochs (default 3) but at most FINETUNE_MINUTES minutes
-#    (default 10) on two threads, at FINETUNE_LR (default 3e-5, a thirtieth of the from-scratch rate);
-#    OUT is its last epoch. What this does to a model, measured: docs/finetune.md.
+#    (default 10) on two threads, at FINETUNE_LR (default 3e-5, a thirtieth of the from-scratch rate),
+#    every BatchNorm normalising by BASE's running statistics and keeping them (--frozen-statistics:
+#    re-estimated on one building they cost more than the training gains); OUT is its last epoch and
+#    keeps BASE's default risk level and risk calibration. What this does to a model, measured: docs/finetune.md.
 # BUILD is a build with the tools (e.g. build/release); the labelled pairs go to OUT's folder.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -21,4 +23,4 @@ labels="${out%.safetensors}.labels"
 "$build/tools/train/hallucinate-label" "$recording" --out "$labels" --accumulate "${FINETUNE_ACCUMULATE:-60}"
 "$build/tools/train/hallucinate-train" --train-x "$labels/train_x.npy" --train-y "$labels/train_y.npy" \
   --train-mask "$labels/train_mask.npy" --init "$base" --lr "${FINETUNE_LR:-3e-5}" --epochs "${FINETUNE_EPOCHS:-3}" \
-  --time-limit "${FINETUNE_MINUTES:-10}" --threads 2 --out "$out"
+  --time-limit "${FINETUNE_MINUTES:-10}" --frozen-statistics --threads 2 --out "$out"

@@ -3,10 +3,44 @@
 split, from a `hallucinate-navbench --pairs ... --markdown` table (tools/train/finetune_study.sh):
 (base - row) / (base - reference) of the RMSLE, with the near miss and near phantom beside it. A
 reference no better than the base leaves no gap to close ('no gap').
-  usage: finetune_gap.py TABLE.md --base "shipped model" --reference truth_drive [--reference ...]"""
+With --curve CURVE.md (the same models over risk levels: `hallucinate-navbench ... --weights W --name N
+--risk A,B,... --pairs ... --markdown CURVE.md`), also each model's near miss where its near phantom is
+the base's at the base's default level (linear between the two levels around it; '-' when the levels
+do not reach it): the miss/phantom trade-off compared at one phantom rate, whatever level gets there.
+  usage: finetune_gap.py TABLE.md --base "shipped model" --reference truth_drive [--reference ...]
+                         [--curve CURVE.md]"""
 import argparse
 import collections
 import sys
+
+
+def read_table(path):
+    """{pairs split: {row name: (RMSLE, near miss, near phantom)}} in the table's order."""
+    rows = collections.OrderedDict()
+    try:
+        lines = open(path).read().splitlines()
+    except OSError as e:
+        sys.exit(f"finetune_gap.py: {e.strerror}: {path}")
+    for line in lines:
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) < 6 or cells[0] in ("pairs", "---"):
+            continue
+        try:
+            rows.setdefault(cells[0], {})[cells[1]] = (float(cells[3]), float(cells[4].split()[0]), float(cells[5].split()[0]))
+        except (ValueError, IndexError):
+            sys.exit(f"finetune_gap.py: {path}: not a hallucinate-navbench --pairs row: {line}")
+    if not rows:
+        sys.exit(f"finetune_gap.py: {path}: no hallucinate-navbench --pairs rows")
+    return rows
+
+
+def miss_at_phantom(points, phantom):
+    """points: (level, near miss, near phantom) over rising levels; the near miss where the near
+    phantom (falling with the level) passes `phantom`, or None."""
+    for (_, m0, p0), (_, m1, p1) in zip(points, points[1:]):
+        if p0 >= phantom >= p1 and p0 != p1:
+            return m0 + (p0 - phantom) / (p0 - p1) * (m1 - m0)
+    return None
 
 
 def main():
@@ -14,22 +48,9 @@ def main():
     ap.add_argument("table")
     ap.add_argument("--base", required=True)
     ap.add_argument("--reference", required=True, action="append")
+    ap.add_argument("--curve")
     a = ap.parse_args()
-    rows = collections.OrderedDict()
-    try:
-        lines = open(a.table).read().splitlines()
-    except OSError as e:
-        sys.exit(f"finetune_gap.py: {e.strerror}: {a.table}")
-    for line in lines:
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) < 6 or cells[0] in ("pairs", "---"):
-            continue
-        try:
-            rows.setdefault(cells[0], {})[cells[1]] = (float(cells[3]), cells[4].split()[0], cells[5].split()[0])
-        except (ValueError, IndexError):
-            sys.exit(f"finetune_gap.py: {a.table}: not a hallucinate-navbench --pairs row: {line}")
-    if not rows:
-        sys.exit(f"finetune_gap.py: {a.table}: no hallucinate-navbench --pairs rows")
+    rows = read_table(a.table)
     print("| pairs | row | RMSLE | " + " | ".join(f"gap to {r} closed" for r in a.reference) + " | near miss | near phantom |")
     print("| --- | --- | ---: | " + " | ".join("---:" for _ in a.reference) + " | ---: | ---: |")
     for split, by_name in rows.items():
@@ -44,7 +65,25 @@ def main():
             for r in a.reference:
                 ref = by_name[r][0]
                 closed.append("-" if name in (a.base, r) else "no gap" if ref >= base else f"{(base - rmsle) / (base - ref):.0%}")
-            print(f"| {split.rsplit('/', 1)[-1]} | {name} | {rmsle:.5f} | " + " | ".join(closed) + f" | {miss} | {phantom} |")
+            print(f"| {split.rsplit('/', 1)[-1]} | {name} | {rmsle:.5f} | " + " | ".join(closed) + f" | {miss:.3f} | {phantom:.3f} |")
+    if not a.curve:
+        return
+    curve = read_table(a.curve)
+    print()
+    print("| pairs | row | near miss at the base's near phantom |")
+    print("| --- | --- | ---: |")
+    for split, by_name in rows.items():
+        if split not in curve:
+            sys.exit(f"finetune_gap.py: {a.curve}: no rows for {split}")
+        phantom = by_name[a.base][2]
+        models = collections.OrderedDict()
+        for label in curve[split]:
+            if " a=" in label:
+                name, level = label.rsplit(" a=", 1)
+                models.setdefault(name, []).append((float(level),) + curve[split][label][1:])
+        for name, points in models.items():
+            m = miss_at_phantom(sorted(points), phantom)
+            print(f"| {split.rsplit('/', 1)[-1]} | {name} (at {phantom:.3f}) | {'-' if m is None else f'{m:.3f}'} |")
 
 if __name__ == "__main__":
     main()

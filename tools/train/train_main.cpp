@@ -21,7 +21,7 @@ const char* usage =
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
     "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|truncated_nll|pinball]\n"
     "         [--quantile Q] [--train-mask F] [--val-mask F] [--time-limit MINUTES]\n"
-    "         [--lr-schedule constant|cosine] [--lr-final 0] [--lr-hold 0]\n"
+    "         [--lr-schedule constant|cosine] [--lr-final 0] [--lr-hold 0] [--frozen-statistics]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
     "allowed; y: ground truth in metres) and DIR/{train,val}_mask.npy. A label mask (same shape, 1 = the\n"
     "beam has ground truth, 0 = it has none, e.g. a depth camera never saw it) keeps unlabelled beams out\n"
@@ -38,7 +38,9 @@ const char* usage =
     "fit them again with tools/train/fit_risk_calibration.py and choose_risk.py). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
     "expected to take as long as the last): a robot's training budget. --lr-schedule cosine: each epoch's\n"
     "rate falls from --lr towards --lr-final over --epochs (PyTorch's CosineAnnealingLR, T_max = epochs);\n"
-    "--lr-hold H lays that cosine over the last --epochs - H epochs instead: the first H + 1 run at --lr.\n";
+    "--lr-hold H lays that cosine over the last --epochs - H epochs instead: the first H + 1 run at --lr.\n"
+    "--frozen-statistics (fine-tuning): every BatchNorm normalises by the --init file's running statistics\n"
+    "and keeps them (PyTorch: each BatchNorm1d in eval mode while the model trains).\n";
 
 struct Settings {
   std::string train_x, train_y, val_x, val_y, train_mask, val_mask, out, checkpoint, init, data, skip, gamma, head;
@@ -195,6 +197,9 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
                     meta_or(f->view, "lr", "?") + " to --lr-final " + meta_or(f->view, "lr_final", "?") +
                     " over --epochs " + meta_or(f->view, "lr_epochs", "?") + " after --lr-hold " +
                     meta_or(f->view, "lr_hold", "0") + "; resume with the same");
+    if ((meta_or(f->view, "batchnorm", "") == "frozen statistics") != st.options.frozen_statistics)
+      throw Failure("checkpoint '" + st.checkpoint + "' was made " + (st.options.frozen_statistics ? "without" : "with") +
+                    " --frozen-statistics; resume with the same");
     if (meta_or(f->view, "seed", "") != std::to_string(st.options.seed))
       throw Failure("checkpoint '" + st.checkpoint + "' was made with --seed " + meta_or(f->view, "seed", "?"));
     if (!st.quiet) std::printf("resuming after epoch %d (best %.6f at epoch %d)\n", first_epoch - 1, best, best_epoch);
@@ -219,6 +224,7 @@ int train_with(const Settings& st, const train::Dataset<float>& data, const trai
   if (!st.init.empty()) meta["init"] = st.init;
   if constexpr (is_distribution_head<typename S::head>) inherit_risk_levels(st, meta);
   if (!st.train_mask.empty()) meta["label_mask"] = st.train_mask;
+  if (st.options.frozen_statistics) meta["batchnorm"] = "frozen statistics";
   if (st.options.loss.kind != train::LossKind::rmsle) meta["loss"] = train::loss_name(st.options.loss.kind);
   if (st.options.loss.kind == train::LossKind::pinball) meta["quantile"] = quantile_text(st);
   const bool by_rmsle = st.options.loss.kind == train::LossKind::rmsle;
@@ -307,7 +313,7 @@ int run(int argc, char** argv) {
                "--lr-schedule", "--lr-final", "--lr-hold", "--skip", "--gamma", "--noise", "--seed", "--threads", "--patience",
                "--checkpoint", "--init", "--max-range", "--head", "--loss", "--quantile", "--train-mask", "--val-mask",
                "--time-limit"},
-              {"--no-flip", "--resume", "--quiet"});
+              {"--no-flip", "--resume", "--quiet", "--frozen-statistics"});
   Settings st;
   st.data = a.get("--data");
   if (!st.data.empty()) {
@@ -398,6 +404,9 @@ int run(int argc, char** argv) {
     throw Failure("--lr-hold must be at most --epochs - 2: the cosine's first epoch runs at --lr too", 2);
   st.options.seed = static_cast<std::uint64_t>(a.integer("--seed", 0, 0, (1LL << 62)));
   st.options.augmentation.flip = !a.has("--no-flip");
+  st.options.frozen_statistics = a.has("--frozen-statistics");
+  if (st.options.frozen_statistics && st.init.empty() && !st.resume)
+    throw Failure("--frozen-statistics keeps the BatchNorm statistics of an --init file; from scratch there are none", 2);
   st.options.augmentation.noise_metres = a.number("--noise", 0.02);
   st.options.augmentation.max_range = st.max_range;
   if (st.options.augmentation.noise_metres < 0) throw Failure("--noise must be >= 0 (metres)", 2);

@@ -61,8 +61,13 @@ class Backprop {
 
   // loss: what the step minimises (losses.hpp); the default is the head's own (RMSLE for the point
   // head, as before, and NLL for a distributional one). A loss the head cannot use throws.
-  Backprop(Parameters<S>& params, WorkerPool& pool, int max_batch, double bn_eps = 1e-5, Loss loss = Loss{})
-      : p_(params), pool_(pool), max_batch_(max_batch), eps_(bn_eps), objective_(resolve_loss<head_type>(loss)) {
+  // frozen_statistics: every BatchNorm normalises by its running statistics and leaves them as they
+  // are (PyTorch: model.train() with each BatchNorm1d in eval()), so a fine-tuning step changes the
+  // weights under the normalisation the network is deployed with.
+  Backprop(Parameters<S>& params, WorkerPool& pool, int max_batch, double bn_eps = 1e-5, Loss loss = Loss{},
+           bool frozen_statistics = false)
+      : p_(params), pool_(pool), max_batch_(max_batch), eps_(bn_eps), objective_(resolve_loss<head_type>(loss)),
+        frozen_(frozen_statistics) {
     const int share = (max_batch + pool.size() - 1) / pool.size();
     work_.resize(static_cast<std::size_t>(pool.size()));
     for (auto& w : work_) allocate(w, share);
@@ -296,15 +301,15 @@ class Backprop {
     const T* beta = p_.bn_bias(l);
     for (int o = 0; o < Out; ++o) {
       const double centred = mean[o] / n;  // E[z] - k
-      mean[o] = centred + shift[o];
-      var[o] = std::max(0.0, var[o] / n - centred * centred);
+      mean[o] = frozen_ ? shift[o] : centred + shift[o];
+      var[o] = frozen_ ? static_cast<double>(p_.var(l)[o]) : std::max(0.0, var[o] / n - centred * centred);
       const double invstd = 1.0 / std::sqrt(var[o] + eps_);
       st.mean[o] = mean[o];
       st.invstd[o] = static_cast<T>(invstd);
       st.scale[o] = static_cast<T>(gamma[o] * invstd);
       st.shift[o] = static_cast<T>(beta[o] - mean[o] * gamma[o] * invstd);
     }
-    if (t == 0) {
+    if (t == 0 && !frozen_) {
       T* rm = p_.mean(l);
       T* rv = p_.var(l);
       for (int o = 0; o < Out; ++o) {
@@ -508,8 +513,9 @@ class Backprop {
     T k1[Out], k2[Out], k3[Out], mean[Out];
     for (int o = 0; o < Out; ++o) {
       k1[o] = static_cast<T>(gamma[o] * st.invstd[o]);
-      k2[o] = static_cast<T>(sum_dh[o] / n);
-      k3[o] = static_cast<T>(sum_dh_xhat[o] / n);
+      // With the batch's own statistics the mean and variance depend on z too; frozen ones do not.
+      k2[o] = frozen_ ? T(0) : static_cast<T>(sum_dh[o] / n);
+      k3[o] = frozen_ ? T(0) : static_cast<T>(sum_dh_xhat[o] / n);
       mean[o] = static_cast<T>(st.mean[o]);
     }
     T* g_bias = w.grad.data() + layout::entry(l).bias;
@@ -567,6 +573,7 @@ class Backprop {
   int max_batch_;
   double eps_;
   Loss objective_;
+  bool frozen_ = false;
   int batch_ = 0;
   double loss_ = 0.0, rmsle_ = 0.0, labelled_ = 0.0;
   std::vector<Work> work_;

@@ -28,6 +28,8 @@ struct TrainOptions {
   Augmentation augmentation;
   std::uint64_t seed = 0;
   Loss loss;  // losses.hpp; automatic: the head's own (RMSLE for the point head)
+  // Fine-tuning: normalise by the BatchNorm running statistics and keep them (backprop.hpp).
+  bool frozen_statistics = false;
 };
 
 // PyTorch's default initialisation (kaiming_uniform with a = sqrt(5), i.e. U(+-1/sqrt(fan_in)) for
@@ -58,7 +60,7 @@ class Trainer {
   using T = typename S::scalar;
   static_assert(std::is_same<T, float>::value, "the trainer program trains float networks");
 
-  Trainer(Parameters<S>& p, const TrainOptions& o) : p_(p), options_(o), pool_(o.threads), backprop_(p, pool_, o.batch, 1e-5, o.loss) {
+  Trainer(Parameters<S>& p, const TrainOptions& o) : p_(p), options_(o), pool_(o.threads), backprop_(p, pool_, o.batch, 1e-5, o.loss, o.frozen_statistics) {
     adam_.lr = o.lr.at(1);
     adam_.resize(p.values.size());
   }
