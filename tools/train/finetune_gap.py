@@ -2,7 +2,7 @@
 """The share of the gap between a base model and each reference that every row closes, per pairs
 split, from a `hallucinate-navbench --pairs ... --markdown` table (tools/train/finetune_study.sh):
 (base - row) / (base - reference) of the RMSLE, with the near miss and near phantom beside it. A
-reference no better than the base leaves no gap to close ('no gap').
+reference less than 1 % of the base's RMSLE better than the base leaves no gap to close ('no gap').
 With --curve CURVE.md (the same models over risk levels: `hallucinate-navbench ... --weights W --name N
 --risk A,B,... --pairs ... --markdown CURVE.md`), also each model's near miss where its near phantom is
 the base's at the base's default level (linear between the two levels around it; '-' when the levels
@@ -64,7 +64,8 @@ def main():
             closed = []
             for r in a.reference:
                 ref = by_name[r][0]
-                closed.append("-" if name in (a.base, r) else "no gap" if ref >= base else f"{(base - rmsle) / (base - ref):.0%}")
+                closed.append("-" if name in (a.base, r) else "no gap" if base - ref < 0.01 * base
+                              else f"{(base - rmsle) / (base - ref):.0%}")
             print(f"| {split.rsplit('/', 1)[-1]} | {name} | {rmsle:.5f} | " + " | ".join(closed) + f" | {miss:.3f} | {phantom:.3f} |")
     if not a.curve:
         return
