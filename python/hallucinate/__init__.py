@@ -19,6 +19,7 @@ Inputs must be float32, C-contiguous, of shape [N] or [scans, N]; anything else 
 (TypeError for a non-array). Unreadable weights raise OSError, unfit ones ValueError.
 
 Submodules: hallucinate.bag (ROS 1 bags: ``python3 -m hallucinate.bag IN.bag OUT.bag``),
+hallucinate.recording (a bag of a drive as a fine-tuning recording: ``python3 -m hallucinate.recording``),
 hallucinate.scans (the authors' text format and CARMEN logs into arrays), hallucinate.sim (the
 simulator's splits and demo scenes), hallucinate.evaluate (the paper's RMSLE, as hallucinate-eval),
 hallucinate.benchmark (``python3 -m hallucinate.benchmark``: the Python call against C++).

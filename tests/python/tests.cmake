@@ -29,6 +29,9 @@ if(TARGET hallucinate_python AND TARGET hallucinate_cli)
   if(TARGET hallucinate-eval)
     list(APPEND _hl_py_env "HALLUCINATE_EVAL=$<TARGET_FILE:hallucinate-eval>")
   endif()
+  if(TARGET hallucinate-label)
+    list(APPEND _hl_py_env "HALLUCINATE_LABEL=$<TARGET_FILE:hallucinate-label>")
+  endif()
   # The benchmark runs and prints its table (docs/python.md). Its --max-ratio goal is not checked
   # here: beside a parallel build on two cores the batch-32 ratio swung between 0.93 and 1.11.
   add_test(NAME python_benchmark COMMAND ${HALLUCINATE_PYTHON} -m hallucinate.benchmark --rounds 3
