@@ -49,7 +49,10 @@ CONFIGS = [("laplace_add_g2", "add", Fraction(2), 1, None, False),
            ("masked_mixture2_add_g2", "add", Fraction(2), 2, None, True),
            ("masked_pinball_add_g2_q0.2", "add", Fraction(2), 0, 0.2, True),
            ("truncated_laplace_add_g2", "add", Fraction(2), 1, "truncated", False),
-           ("truncated_mixture2_add_g2", "add", Fraction(2), 2, "truncated", False)]
+           ("truncated_mixture2_add_g2", "add", Fraction(2), 2, "truncated", False),
+           # Fine-tuning as finetune.sh does it: masked labels, every BatchNorm in eval mode
+           # (hallucinate-train --frozen-statistics).
+           ("frozen_masked_mixture2_add_g2", "add", Fraction(2), 2, None, True)]
 
 
 def channels_of(components):
@@ -188,6 +191,9 @@ def main():
             model = build(skip, gamma, components).to(dtype)
             model.load_state_dict(base.state_dict())
             model.train()
+            if name0.startswith("frozen_"):
+                for bn in model.bns:
+                    bn.eval()
             x, y = torch.stack(xs).to(dtype), torch.stack(ys).to(dtype)
             save_file(model.state_dict(), os.path.join(args.out, name + ".start.safetensors"),
                       {"provenance": "python/make_head_train_goldens.py", "config": name})

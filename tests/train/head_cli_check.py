@@ -26,7 +26,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
 sys.path.insert(0, HERE)
 from cli_check import scans  # noqa: E402
-from hallucinate_ref import load_file  # noqa: E402
+from hallucinate_ref import load_file, save_file  # noqa: E402
 
 RELIABILITY = os.path.join(HERE, "..", "..", "tools", "train", "reliability.py")
 FIT = os.path.join(HERE, "..", "..", "tools", "train", "fit_risk_calibration.py")
@@ -211,46 +211,68 @@ def main():
         check(again.get("head") == started.get("head") and again.get("components") == started.get("components"),
               f"--init without --head: head {again.get('head')}/{again.get('components')}, the file's {started.get('head')}/{started.get('components')}")
     # 6. A fine-tuned copy keeps its base's risk levels (default_risk, risk_calibration), so it runs
-    #    at the level the base was chosen at, not at the median; a --resume keeps them too. A model
-    #    started from a point model has none to keep.
+    #    at the level the base was chosen at, not at the median; a --resume keeps them too (read from
+    #    the checkpoint, which every epoch writes). A model started from a point model has none, even
+    #    from a point file that carries such keys.
     shipped = os.path.join(HERE, "..", "..", "weights", "default.safetensors")
-    _, base = load_file(shipped)
+    base_tensors, base = load_file(shipped)
     for key in ("default_risk", "risk_calibration"):
         check(key in base, f"the shipped file lacks {key}: this check needs it")
+    kept_keys = ("default_risk", "default_risk_chosen_on", "risk_calibration", "risk_calibration_fitted_on")
     tuned = out("tuned.safetensors")
     p = run([a.train, "--data", data, "--epochs", "1", "--init", shipped, "--out", tuned])
     check("kept" in p.stdout and "risk levels" in p.stdout, f"fine-tuning does not say it kept the risk levels: {p.stdout!r}")
-    p = run([a.train, "--data", data, "--quiet", "--epochs", "2", "--head", "mixture2_deep", "--resume", "--checkpoint", tuned + ".ckpt", "--out",
-             out("tuned_resumed.safetensors")])
-    for name in ("tuned.safetensors", "tuned_resumed.safetensors"):
-        if not os.path.exists(out(name)):
+    run([a.train, "--data", data, "--quiet", "--epochs", "2", "--head", "mixture2_deep", "--resume", "--checkpoint",
+         tuned + ".ckpt", "--out", out("tuned_resumed.safetensors")])
+    for name, epoch in ((tuned, None), (tuned + ".ckpt", "2")):
+        check(os.path.exists(name), f"{os.path.basename(name)} was not written")
+        if not os.path.exists(name):
             continue
-        _, m = load_file(out(name))
-        for key in ("default_risk", "default_risk_chosen_on", "risk_calibration", "risk_calibration_fitted_on"):
-            check(m.get(key) == base.get(key), f"{name}: {key} = {m.get(key)!r}, the base's {base.get(key)!r}")
-        check(m.get("risk_levels_from") == shipped, f"{name}: risk_levels_from = {m.get('risk_levels_from')!r}")
+        _, m = load_file(name)
+        if epoch:
+            check(m.get("epoch") == epoch, f"{os.path.basename(name)}: epoch {m.get('epoch')!r}, the resume's {epoch}")
+        for key in kept_keys:
+            check(m.get(key) == base.get(key), f"{os.path.basename(name)}: {key} = {m.get(key)!r}, the base's {base.get(key)!r}")
+        check(m.get("risk_levels_from") == shipped, f"{os.path.basename(name)}: risk_levels_from = {m.get('risk_levels_from')!r}")
+    point_tensors, point_meta = load_file(out("point.safetensors"))
+    point_meta = {k: v for k, v in point_meta.items() if k != "crc32"}
+    save_file(point_tensors, out("point_risky.safetensors"),
+              dict(point_meta, default_risk="0.3", risk_calibration="0.5:0.4", risk_levels_from="x"))
+    run([a.train, "--data", data, "--quiet", "--epochs", "1", "--head", "mixture2", "--init", out("point_risky.safetensors"),
+         "--out", out("from_risky_point.safetensors")])
+    if os.path.exists(out("from_risky_point.safetensors")):
+        _, m = load_file(out("from_risky_point.safetensors"))
+        check(not any(k in m for k in kept_keys + ("risk_levels_from",)),
+              f"a mixture started from a point model took its risk levels: {sorted(m)}")
     # 7. --frozen-statistics: the copy's BatchNorm running statistics are the base's, bit for bit,
-    #    while its weights moved; without it they move. A resume must say the same.
-    base_tensors, _ = load_file(shipped)
+    #    while its weights moved; without it they move. A resume must say the same as the checkpoint,
+    #    and a resumed frozen run keeps them still. A point model's statistics cannot be frozen into
+    #    a mixture (its new channels have none).
     frozen = out("frozen.safetensors")
     run([a.train, "--data", data, "--quiet", "--epochs", "1", "--init", shipped, "--frozen-statistics", "--out", frozen])
-    if os.path.exists(frozen) and os.path.exists(tuned):
-        for name, want_same in ((frozen, True), (tuned, False)):
-            t, m = load_file(name)
-            stats = [k for k in t if "running_" in k]
-            same = all(torch.equal(t[k], base_tensors[k]) for k in stats)
-            check(stats and same == want_same,
-                  f"{os.path.basename(name)}: running statistics {'equal to' if same else 'not'} the base's")
-            moved = any(not torch.equal(t[k], base_tensors[k]) for k in t if k.endswith(".weight"))
-            check(moved, f"{os.path.basename(name)}: no weight moved")
-            check((m.get("batchnorm") == "frozen statistics") == want_same, f"{os.path.basename(name)}: batchnorm = {m.get('batchnorm')!r}")
-        p = run([a.train, "--data", data, "--quiet", "--epochs", "2", "--head", "mixture2_deep", "--resume", "--checkpoint",
-                 frozen + ".ckpt", "--out", out("frozen_resumed.safetensors")], expect=1)
-        check("--frozen-statistics" in p.stderr and p.stderr.count("\n") == 1,
-              f"resuming a frozen run without the flag: {p.stderr!r}")
-    _, from_point = load_file(out("mixture.safetensors"))
-    check(not any(k in from_point for k in ("default_risk", "risk_calibration", "risk_levels_from")),
-          f"a mixture started from a point model has risk levels: {sorted(from_point)}")
+    check(os.path.exists(frozen), "frozen.safetensors was not written")
+    run([a.train, "--data", data, "--quiet", "--epochs", "2", "--head", "mixture2_deep", "--frozen-statistics", "--resume",
+         "--checkpoint", frozen + ".ckpt", "--out", out("frozen_resumed.safetensors")])
+    for name, want_same in ((frozen, True), (frozen + ".ckpt", True), (tuned, False)):
+        if not os.path.exists(name):
+            continue
+        t, m = load_file(name)
+        stats = [k for k in base_tensors if "running_" in k]
+        same = all(torch.equal(t[k], base_tensors[k]) for k in stats)
+        check(stats and same == want_same,
+              f"{os.path.basename(name)}: running statistics {'equal to' if same else 'not'} the base's")
+        moved = any(not torch.equal(t[k], base_tensors[k]) for k in base_tensors if k.endswith(".weight"))
+        check(moved, f"{os.path.basename(name)}: no weight moved")
+        check((m.get("batchnorm") == "frozen statistics") == want_same, f"{os.path.basename(name)}: batchnorm = {m.get('batchnorm')!r}")
+    for ckpt, flag, words in ((frozen + ".ckpt", [], "made with --frozen-statistics"),
+                              (tuned + ".ckpt", ["--frozen-statistics"], "made without --frozen-statistics")):
+        p = run([a.train, "--data", data, "--quiet", "--epochs", "3", "--head", "mixture2_deep", "--resume", "--checkpoint",
+                 ckpt, "--out", out("refused_resume.safetensors")] + flag, expect=1)
+        check(words in p.stderr and p.stderr.count("\n") == 1, f"resuming {os.path.basename(ckpt)} {flag}: {p.stderr!r}")
+    p = run([a.train, "--data", data, "--quiet", "--epochs", "1", "--head", "mixture2", "--init", out("point.safetensors"),
+             "--frozen-statistics", "--out", out("frozen_from_point.safetensors")], expect=1)
+    check("point model" in p.stderr and p.stderr.count("\n") == 1 and not os.path.exists(out("frozen_from_point.safetensors")),
+          f"--frozen-statistics from a point model into a mixture: {p.stderr!r}")
     if failures:
         print(f"{len(failures)} failure(s)")
         sys.exit(1)

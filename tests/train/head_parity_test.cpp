@@ -1,7 +1,8 @@
 // The losses beyond RMSLE against PyTorch (goldens from python/make_head_train_goldens.py), with the
 // checks and tolerances of train_parity_test (parity.hpp): the Laplace and the 2-component mixture
 // heads by negative log-likelihood (nll, and truncated_nll: the belief conditioned on [0, 1]), the point
-// head by the pinball loss at two levels, and a label mask on three of them.
+// head by the pinball loss at two levels, a label mask on three of them, and the masked mixture with
+// frozen BatchNorm statistics (fine-tuning).
 #include "parity.hpp"
 
 namespace {
@@ -10,13 +11,13 @@ using parity::check_adam;
 using parity::check_gradients;
 
 template <class Head, Skip skip = Skip::add>
-void all_checks(const std::string& config, train::Loss loss) {
+void all_checks(const std::string& config, train::Loss loss, bool frozen_statistics = false) {
   using F64 = AuthorsSpec<skip, Head, double>;
   using F32 = AuthorsSpec<skip, Head, float>;
   for (int threads : {1, 2}) {
-    check_gradients<F64>("train_heads", config + "_f64", threads, loss);
-    check_gradients<F32>("train_heads", config + "_f32", threads, loss);
-    check_adam<F64>("train_heads", config + "_f64", threads, loss);
+    check_gradients<F64>("train_heads", config + "_f64", threads, loss, frozen_statistics);
+    check_gradients<F32>("train_heads", config + "_f32", threads, loss, frozen_statistics);
+    check_adam<F64>("train_heads", config + "_f64", threads, loss, frozen_statistics);
   }
 }
 train::Loss nll() { return {train::LossKind::nll, 0.5}; }
@@ -51,6 +52,10 @@ TEST_CASE("label mask, mixture of 2 Laplace, NLL: gradients and Adam steps match
 }
 TEST_CASE("label mask, point head, pinball at 0.2: gradients and Adam steps match PyTorch's masked mean") {
   all_checks<std::ratio<2>>("masked_pinball_add_g2_q0.2", pinball(0.2));
+}
+// Fine-tuning as finetune.sh runs it: masked labels, NLL, the BatchNorms by their running statistics.
+TEST_CASE("label mask, mixture of 2 Laplace, NLL, frozen statistics: gradients and Adam steps match PyTorch") {
+  all_checks<LaplaceMixtureHead<2, std::ratio<2>>>("frozen_masked_mixture2_add_g2", nll(), true);
 }
 TEST_CASE("the automatic loss is the head's own; a loss the head cannot use is refused") {
   CHECK(train::resolve_loss<PointHead<>>({}).kind == train::LossKind::rmsle);

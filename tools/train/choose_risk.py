@@ -39,6 +39,7 @@ def main():
     tensors, meta = load_file(a.weights)
     meta["default_risk"] = f"{best:g}"
     meta["default_risk_chosen_on"] = f"{os.path.basename(a.csv)}: seen styles, min collisions + false blocks"
+    meta.pop("risk_levels_from", None)  # hallucinate-train --init's mark: these levels are no longer only the base's
     save_file(tensors, a.out or a.weights, metadata=meta)
     print(f"default_risk {best:g} -> {a.out or a.weights}")
 

@@ -8,7 +8,7 @@
 #    labelled beams for FINETUNE_EPOCHS epochs (default 3) but at most FINETUNE_MINUTES minutes
 #    (default 10) on two threads, at FINETUNE_LR (default 3e-5, a thirtieth of the from-scratch rate),
 #    every BatchNorm normalising by BASE's running statistics and keeping them (--frozen-statistics:
-#    re-estimated on one building they cost more than the training gains); OUT is its last epoch and
+#    re-estimated on one building they alone raised its near misses there); OUT is its last epoch and
 #    keeps BASE's default risk level and risk calibration. What this does to a model, measured: docs/finetune.md.
 # BUILD is a build with the tools (e.g. build/release); the labelled pairs go to OUT's folder.
 set -euo pipefail

@@ -27,7 +27,7 @@ train=$build/tools/train/hallucinate-train
 "$label" "$work/drive" --out "$work/labels_accumulated" --accumulate 60 | tee "$work/labels_accumulated.txt"
 "$label" "$work/drive" --out "$work/labels_truth" --labels truth
 # Shorter drives (the same rooms, the same time in each), labelled as finetune.sh labels them.
-short_minutes=${STUDY_SHORT_MINUTES:-2 5}
+short_minutes=${STUDY_SHORT_MINUTES-2 5}  # set empty: none
 for m in $short_minutes; do
   "$sim" record --recipe "$recipe" --split building --minutes "$m" --out "$work/drive_${m}min" --quiet
   "$label" "$work/drive_${m}min" --out "$work/labels_accumulated_${m}min" --accumulate 60 | tee "$work/labels_accumulated_${m}min.txt"

@@ -99,6 +99,7 @@ def main():
         sys.exit(f"fit_risk_calibration.py: error: {a.weights}: a point head has no risk levels to calibrate")
     meta["risk_calibration"] = ",".join(f"{x:g}:{m:g}" for x, m in pairs)
     meta["risk_calibration_fitted_on"] = f"{os.path.basename(a.csv)}: split {a.split}, all beams"
+    meta.pop("risk_levels_from", None)  # hallucinate-train --init's mark: these levels are no longer only the base's
     out = a.out or a.weights
     # Written beside the target and renamed over it, so that a failed write leaves the file as it was.
     tmp = None

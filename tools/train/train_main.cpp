@@ -116,6 +116,9 @@ void init_from_file(const Settings& st, train::Parameters<S>& p) {
   const auto channels = static_cast<long long>(last.shape[1]);
   if constexpr (is_distribution_head<typename S::head>) {
     if (channels == 1 && head == "point") {
+      if (st.options.frozen_statistics)
+        throw Failure(st.init + ": --frozen-statistics keeps the --init file's BatchNorm statistics, and a point model "
+                      "has none for a " + st.head + " head's new channels");
       train::Parameters<train::point_spec_t<S>> point;
       const Status s = train::read_state_dict(f->view, point);
       if (!s) throw Failure(st.init + ": " + s.message());

@@ -3,7 +3,8 @@
 // normalisation, unbiased for running_var, momentum 0.1, as PyTorch), so every BatchNorm is a
 // meeting point: each thread sums its samples, the sums are combined in thread order, and every
 // thread continues with identical statistics. Gradients are summed in thread order too, so a run is
-// bit-for-bit repeatable for a given thread count.
+// bit-for-bit repeatable for a given thread count. With frozen statistics (fine-tuning) every
+// BatchNorm normalises by its running statistics instead and leaves them as they are.
 //
 // A target that is NaN marks an unlabelled beam (dataset.hpp's label mask: a beam the depth camera
 // never saw): it adds nothing to the loss and nothing to any gradient, and the loss is the mean over
@@ -85,7 +86,7 @@ class Backprop {
   // Forward and backward on x, y [batch][beams] (scaled, y the target, NaN = unlabelled): returns the
   // batch loss (0 for a batch without one labelled beam, whose gradient is 0 too).
   // Afterwards gradient() holds d loss / d parameter (trainer layout) and the running statistics
-  // have moved one step, as PyTorch's forward in train mode moves them.
+  // have moved one step, as PyTorch's forward in train mode moves them (frozen: not at all).
   double forward_backward(const T* x, const T* y, int batch) {
     run(from_arrays(x, y), batch, nullptr);
     return loss_;
