@@ -5,8 +5,9 @@
 //   DIR/scans.npy      float32 [frames, laser_beams]: ranges in metres, NaN dropout, +inf no return
 //   DIR/depth.npy      float32 [frames, depth_height * depth_width]: metres along the optical axis,
 //                      row-major; NaN, inf or 0 where the camera had no reading
-//   DIR/poses.npy      float32 [frames, 3]: the robot's x, y [m], yaw [rad] in one map frame, as its
-//                      localisation gives them (optional; hallucinate-label --accumulate needs it)
+//   DIR/poses.npy      float32 [frames, 3]: the laser's x, y [m], yaw [rad] in one map frame: the
+//                      robot's pose from its localisation moved by the laser's mount (optional;
+//                      hallucinate-label --accumulate needs it)
 //   DIR/truth.npy      float32 [frames, laser_beams]: the exact ground truth; only a simulated
 //                      recording has it, to measure with, never to label from
 //
