@@ -75,6 +75,11 @@ std::string meta_or(const io::SafetensorsView& f, const char* key, const std::st
   return f.metadata(key, buf, sizeof buf, n) ? std::string(buf, n) : fallback;
 }
 
+// The head a weights file states, in --head's words (point, laplace, mixture2, mixture2_deep).
+std::string head_of(const io::SafetensorsView& f) {
+  return cli::head_option_of(meta_or(f, "head", ""), meta_or(f, "components", ""), meta_or(f, "channels", ""));
+}
+
 struct FileBytes {
   std::vector<unsigned char> bytes;
   io::SafetensorsView view;
@@ -98,8 +103,7 @@ std::unique_ptr<FileBytes> open_safetensors(const std::string& path) {
 template <class S>
 void init_from_file(const Settings& st, train::Parameters<S>& p) {
   auto f = open_safetensors(st.init);
-  const std::string head = cli::head_option_of(meta_or(f->view, "head", ""), meta_or(f->view, "components", ""),
-                                                meta_or(f->view, "channels", ""));
+  const std::string head = head_of(f->view);
   auto check = [&](const char* key, const std::string& want) {
     const std::string have = meta_or(f->view, key, want);
     if (have != want) throw Failure(st.init + ": --init file has " + key + " " + have + ", this run " + want);
@@ -146,8 +150,7 @@ void inherit_risk_levels(const Settings& st, train::Metadata& meta) {
   const std::string& from = st.resume ? st.checkpoint : st.init;
   if (from.empty()) return;
   auto f = open_safetensors(from);
-  if (!st.resume && cli::head_option_of(meta_or(f->view, "head", ""), meta_or(f->view, "components", ""),
-                                        meta_or(f->view, "channels", "")) != st.head)
+  if (!st.resume && head_of(f->view) != st.head)
     return;  // a point model has no risk levels to give
   for (const char* key : risk_level_keys) {
     const std::string v = meta_or(f->view, key, "");
@@ -363,8 +366,7 @@ int run(int argc, char** argv) {
   std::string init_head = "point";
   if (!st.init.empty() && !a.has("--head")) {  // fine-tuning: the file's own head
     auto f = open_safetensors(st.init);
-    init_head = cli::head_option_of(meta_or(f->view, "head", ""), meta_or(f->view, "components", ""),
-                                    meta_or(f->view, "channels", ""));
+    init_head = head_of(f->view);
   }
   st.head = a.get("--head", init_head);
   if (!cli::is_head_option(st.head))
