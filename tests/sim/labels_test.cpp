@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <tuple>
 #include <vector>
 
@@ -147,4 +149,70 @@ TEST_CASE("windows: every stride, the scan's far end too, only those with enough
   hallucinate::labels::Pairs none;
   hallucinate::labels::add_windows(laser.data(), y.data(), mask.data(), beams, o, none);
   CHECK(none.count == 0);
+}
+
+TEST_CASE("the drive's laser returns: a surface returned from in two frames bounds a beam that went through it") {
+  namespace labels = hallucinate::labels;
+  const LaserSpec laser = LaserSpec::s300(541);
+  const std::size_t ahead = static_cast<std::size_t>(std::lround(-laser.angle_min() / laser.angle_increment));
+  // Glass 2 m ahead of the robot, a wall at 5 m behind it: the laser returns from the glass now and
+  // then (frames 0 and 2 here) and otherwise from the wall.
+  auto scan = [&](bool glass_return) {
+    std::vector<float> r(541, 5.0f);
+    if (glass_return) r[ahead] = 2.0f;
+    return r;
+  };
+  const labels::DriveMap::Pose p{0, 0, 0};
+  labels::DriveMap map(0.025, 0.1);
+  const std::vector<float> through = scan(false);
+  for (std::uint32_t f = 0; f < 6; ++f) {
+    const std::vector<float> r = scan(f == 0 || f == 2);
+    map.add_scan(f, p, laser.angle_min(), laser.angle_increment, r.data(), r.size(), 8.0);
+  }
+  std::vector<float> surface(541), stray(541);
+  // Frame 1: both returns within 2 frames of it.
+  map.nearest_return(1, 2, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  CHECK(surface[ahead] == doctest::Approx(2.0).epsilon(1e-6));
+  CHECK(labels::label_with_returns(through[ahead], through[ahead], surface[ahead]) == doctest::Approx(2.0));
+  // Frame 4: only frame 2's return lies within 2 frames: no surface of two frames, but a stray
+  // return, which leaves the beam out rather than labelling its way free.
+  map.nearest_return(4, 2, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  map.nearest_return(4, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, stray.data());
+  CHECK(surface[ahead] == doctest::Approx(5.0).epsilon(1e-3));  // the wall behind, not the glass
+  CHECK(stray[ahead] == doctest::Approx(2.0).epsilon(1e-6));
+  CHECK(labels::label_with_returns(through[ahead], through[ahead], surface[ahead]) == 5.0f);
+  CHECK(labels::doubted_by_returns(through[ahead], through[ahead], stray[ahead]));
+  // Frame 5: neither return is within 2 frames of it.
+  map.nearest_return(5, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  CHECK(surface[ahead] == doctest::Approx(5.0).epsilon(1e-3));
+  CHECK_FALSE(labels::doubted_by_returns(2.0f, through[ahead], stray[ahead]));  // the label reaches it
+  // The wall's own cells, on the beam's own return, neither pull the label in nor doubt it.
+  const std::size_t beside = ahead + 40;
+  CHECK(stray[beside] == doctest::Approx(5.0).epsilon(1e-3));
+  CHECK(labels::label_with_returns(5.0f, 5.0f, stray[beside]) == 5.0f);
+  CHECK_FALSE(labels::doubted_by_returns(5.0f, 5.0f, stray[beside]));
+  // Nor a surface just before the return (a neighbouring cell of a wall met at a grazing angle).
+  CHECK(labels::label_with_returns(5.0f, 5.0f, 4.8f) == 5.0f);
+  CHECK_FALSE(labels::doubted_by_returns(5.0f, 5.0f, 4.8f));
+  // A beam with no return (+inf) or a dropout (NaN) went past the surface; a "too close" did not.
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  CHECK(labels::label_with_returns(inf, inf, 2.0f) == 2.0f);
+  CHECK(labels::label_with_returns(nan, nan, 2.0f) == 2.0f);
+  CHECK(labels::label_with_returns(-inf, -inf, 2.0f) == -inf);
+  // Two returns in one cell from one frame are one frame's: no surface.
+  labels::DriveMap once(0.025, 0.1);
+  std::vector<float> two(541, std::numeric_limits<float>::infinity());
+  two[ahead] = two[ahead + 1] = 1.0125f;  // both in the cell x 1.000 .. 1.025, y 0 .. 0.025
+  once.add_scan(0, p, laser.angle_min(), laser.angle_increment, two.data(), two.size(), 8.0);
+  once.nearest_return(0, 2, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  CHECK(std::isinf(surface[ahead]));
+  once.nearest_return(0, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  CHECK(surface[ahead] == doctest::Approx(1.0125).epsilon(1e-4));
+  // Returns beyond the map's reach are not kept.
+  labels::DriveMap near_only(0.025, 0.1);
+  const std::vector<float> r = scan(true);
+  for (std::uint32_t f = 0; f < 2; ++f) near_only.add_scan(f, p, laser.angle_min(), laser.angle_increment, r.data(), r.size(), 4.0);
+  near_only.nearest_return(1, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, stray.data());
+  CHECK(stray[ahead] == doctest::Approx(2.0).epsilon(1e-6));
+  CHECK(std::isinf(stray[beside]));
 }

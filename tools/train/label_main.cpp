@@ -18,7 +18,8 @@ using cli::Failure;
 const char* usage =
     "usage: hallucinate-label RECORDING --out DIR [--val-fraction 0.1] [--stride 8] [--min-labelled 16]\n"
     "         [--beams 126] [--eps 0.05] [--robot-height 1.5] [--labels camera|truth]\n"
-    "         [--accumulate SECONDS] [--map-range 8] [--min-points 3]\n"
+    "         [--accumulate SECONDS] [--map-range 8] [--min-points 3] [--laser-map METRES]\n"
+    "         [--min-return-frames 2]\n"
     "RECORDING is a folder as docs/finetune.md describes (recording.txt, scans.npy, depth.npy). Each scan\n"
     "is labelled as the paper labels it: y = min(laser, depth camera projected to the scan) on the beams\n"
     "inside the camera's field of view; every other beam is unlabelled (label mask 0: it teaches nothing).\n"
@@ -31,6 +32,11 @@ const char* usage =
     "saw its whole way out to its label (or MAP-RANGE). Static furniture is labelled from afar and from\n"
     "behind; keep S short where people walk.\n"
     "A 2.5 cm map cell with fewer than MIN-POINTS depth points over the drive is taken for depth noise.\n"
+    "--laser-map METRES (default MAP-RANGE; 0: off, with --accumulate): the laser's own returns within\n"
+    "METRES go into the map too. A cell the laser returned from in MIN-RETURN-FRAMES frames (default 2)\n"
+    "within S seconds, 0.3 m or more before a beam's own return, bounds that beam's label: the beam\n"
+    "went through it (glass, which the depth camera sees through) or was lost on it. A cell it returned\n"
+    "from in fewer frames, that far before the return and before the label, leaves the beam unlabelled.\n"
     "--labels truth (simulated recordings only): every beam from truth.npy, for a reference run.\n";
 
 struct Array {
@@ -56,7 +62,7 @@ int run(int argc, char** argv) {
   const std::string dir = argv[1];
   cli::Args a(argc - 1, argv + 1,
               {"--out", "--val-fraction", "--stride", "--min-labelled", "--beams", "--eps", "--robot-height", "--labels",
-               "--accumulate", "--map-range", "--min-points"}, {});
+               "--accumulate", "--map-range", "--min-points", "--laser-map", "--min-return-frames"}, {});
   const std::string out = a.get("--out");
   if (out.empty()) throw Failure("--out DIR is required", 2);
   labels::Options o;
@@ -75,6 +81,8 @@ int run(int argc, char** argv) {
   if (!(accumulate >= 0)) throw Failure("--accumulate must be >= 0 seconds", 2);
   if (!(map_range > 0.3)) throw Failure("--map-range must exceed the robot radius (0.3 m)", 2);
   if (accumulate > 0 && o.from_truth) throw Failure("--accumulate labels from the camera; not with --labels truth", 2);
+  if ((a.has("--laser-map") || a.has("--min-return-frames")) && accumulate <= 0)
+    throw Failure("--laser-map and --min-return-frames read the drive's map: give --accumulate too", 2);
 
   std::ifstream info_file(dir + "/recording.txt");
   if (!info_file) throw Failure("cannot open '" + dir + "/recording.txt'");
@@ -106,17 +114,24 @@ int run(int argc, char** argv) {
     return labels::DriveMap::Pose{p[0], p[1], p[2]};
   };
   map.min_points = static_cast<std::uint32_t>(a.integer("--min-points", 3, 1, 1000000));
+  const auto min_return_frames = static_cast<std::uint32_t>(a.integer("--min-return-frames", 2, 1, 1000000));
+  const double laser_map = accumulate > 0 ? a.number("--laser-map", map_range) : 0.0;
+  if (!(laser_map >= 0)) throw Failure("--laser-map must be >= 0 metres", 2);
   if (accumulate > 0) {
     poses = read(dir + "/poses.npy", r.frames, 3);
     for (std::size_t i = 0; i < poses.values.size(); ++i)
       if (!std::isfinite(poses.values[i]) || std::fabs(poses.values[i]) > 1e6)
         throw Failure(dir + "/poses.npy: frame " + std::to_string(i / 3) + " has a pose value " + std::to_string(poses.values[i]) +
                       " (need finite metres and radians)");
-    for (std::size_t f = 0; f < r.frames; ++f)
+    for (std::size_t f = 0; f < r.frames; ++f) {
       map.add(static_cast<std::uint32_t>(f), {depth.values.data() + f * depth.cols, r.depth_width, r.depth_height, 0}, r.camera,
               pose_of(f), o.band);
+      if (laser_map > 0)
+        map.add_scan(static_cast<std::uint32_t>(f), pose_of(f), r.laser_angle_min, r.laser_angle_increment,
+                     scans.values.data() + f * r.laser_beams, r.laser_beams, laser_map);
+    }
   }
-  std::vector<float> near(r.laser_beams);
+  std::vector<float> near(r.laser_beams), returned(r.laser_beams), stray(r.laser_beams);
   const auto val_first = static_cast<std::size_t>(std::ceil(static_cast<double>(r.frames) * (1.0 - val_fraction)));
   labels::Pairs train_pairs, val_pairs;
   std::vector<float> camera, y(r.laser_beams), mask(r.laser_beams);
@@ -131,13 +146,20 @@ int run(int argc, char** argv) {
     if (accumulate > 0) {
       const auto frame = static_cast<std::uint32_t>(f);
       map.nearest(frame, window, pose_of(f), r.laser_angle_min, r.laser_angle_increment, r.laser_beams, map_range, near.data());
+      map.nearest_return(frame, window, min_return_frames, pose_of(f), r.laser_angle_min, r.laser_angle_increment,
+                         r.laser_beams, laser_map, returned.data());
+      map.nearest_return(frame, window, 1, pose_of(f), r.laser_angle_min, r.laser_angle_increment, r.laser_beams, laser_map,
+                         stray.data());
       for (std::size_t i = 0; i < r.laser_beams; ++i) {
-        const float label = groundtruth::fuse_beam(mask[i] != 0.f ? y[i] : laser[i], std::isfinite(near[i]) ? near[i] : NAN);
+        // The camera's map, then the laser's: a surface it returned from elsewhere in the drive, which
+        // this beam went through (glass) or was lost on.
+        const float label = labels::label_with_returns(
+            groundtruth::fuse_beam(mask[i] != 0.f ? y[i] : laser[i], std::isfinite(near[i]) ? near[i] : NAN), laser[i], returned[i]);
         const double bearing = r.laser_angle_min + static_cast<double>(i) * r.laser_angle_increment;
         const double reach = std::isfinite(label) ? std::min<double>(label, map_range) : map_range;
         // From the robot's edge (0.3 m: its own footprint holds no obstacle) to just before the label.
         const bool verified = map.seen_along(frame, window, pose_of(f), bearing, 0.3, reach - 0.05);
-        if (verified) {
+        if (verified && !labels::doubted_by_returns(label, laser[i], stray[i])) {
           mask[i] = 1.f;
           y[i] = label;
         } else {

@@ -117,25 +117,8 @@ class DriveMap {
   // within `window` frames and `max_range` metres (+inf: none).
   void nearest(std::uint32_t frame, std::uint32_t window, Pose p, double angle_min, double increment, std::size_t beams,
                double max_range, float* out) const {
-    for (std::size_t i = 0; i < beams; ++i) out[i] = std::numeric_limits<float>::infinity();
-    const double c = std::cos(p.yaw), s = std::sin(p.yaw);
-    for (const Obstacle& o : obstacles_) {
-      const double dx = o.x - p.x, dy = o.y - p.y;
-      if (std::fabs(dx) > max_range || std::fabs(dy) > max_range) continue;
-      const double d = std::hypot(dx, dy);
-      if (o.points < min_points || d > max_range || d < 1e-6 || !within(o.frames, frame, window)) continue;
-      const double lx = c * dx + s * dy, ly = -s * dx + c * dy;  // into the laser frame
-      // The cell stands for a patch of surface its own size: it covers the beams within its angular
-      // width (near the robot a cell seen from afar is wider than a beam; binned to one beam only,
-      // the patches of one surface would leave gaps between them).
-      const double bearing = std::atan2(ly, lx), half = std::atan2(0.5 * fine_, d);
-      const double first = std::ceil((bearing - half - angle_min) / increment - 0.5);
-      const double last = std::floor((bearing + half - angle_min) / increment + 0.5);
-      for (double b = std::max(first, 0.0); b <= last && b < static_cast<double>(beams); b += 1.0) {
-        float& v = out[static_cast<std::size_t>(b)];
-        v = std::min(v, static_cast<float>(d));
-      }
-    }
+    nearest_of(obstacles_, [&](const Obstacle& o) { return o.points >= min_points && within(o.frames, frame, window); }, p,
+               angle_min, increment, beams, max_range, out);
   }
 
   // Whether the camera saw every 5 cm of the ray from `from` to `to` metres at `bearing` (laser frame)
@@ -149,6 +132,40 @@ class DriveMap {
     return true;
   }
 
+  // The drive's laser returns within `reach` metres, in the map frame. A surface the laser hits
+  // from many poses is there even where one scan's beam went through it: glass, which a laser
+  // returns from only now and then and a depth camera sees through, or a dark surface that dropped
+  // the beam. Each return falls in a cell of the obstacle grid's size; nearest_return reads them.
+  void add_scan(std::uint32_t frame, Pose p, double angle_min, double increment, const float* ranges, std::size_t beams,
+                double reach) {
+    for (std::size_t i = 0; i < beams; ++i) {
+      const double r = ranges[i];
+      if (!(r > 0.0 && r <= reach)) continue;  // no return (inf, NaN), or too far to place well
+      const double a = p.yaw + angle_min + static_cast<double>(i) * increment;
+      const double mx = p.x + r * std::cos(a), my = p.y + r * std::sin(a);
+      const auto k = key(mx, my, fine_);
+      auto it = return_index_.find(k);
+      if (it == return_index_.end()) {
+        it = return_index_.emplace(k, returns_.size()).first;
+        returns_.push_back({0.0, 0.0, {}});
+      }
+      Obstacle& o = returns_[it->second];
+      note(o.frames, frame);
+      ++o.points;
+      o.x += (mx - o.x) / o.points;
+      o.y += (my - o.y) / o.points;
+    }
+  }
+
+  // Per beam: the distance to the nearest cell the laser returned from in at least
+  // `min_return_frames` frames within `window` frames of `frame` (+inf: none). One frame's stray
+  // returns (noise, a mixed pixel) do not make a surface.
+  void nearest_return(std::uint32_t frame, std::uint32_t window, std::uint32_t min_frames, Pose p, double angle_min,
+                      double increment, std::size_t beams, double max_range, float* out) const {
+    nearest_of(returns_, [&](const Obstacle& o) { return frames_within(o.frames, frame, window) >= min_frames; }, p,
+               angle_min, increment, beams, max_range, out);
+  }
+
   std::size_t obstacle_cells() const noexcept { return obstacles_.size(); }
   std::uint32_t min_points = 1;  // a cell with fewer points over the drive is taken for depth noise
 
@@ -158,6 +175,30 @@ class DriveMap {
     std::vector<std::uint32_t> frames;
     std::uint32_t points = 0;
   };
+  // Per beam the distance to the nearest cell of `cells` that `keep` accepts.
+  template <class Keep>
+  void nearest_of(const std::vector<Obstacle>& cells, Keep keep, Pose p, double angle_min, double increment,
+                  std::size_t beams, double max_range, float* out) const {
+    for (std::size_t i = 0; i < beams; ++i) out[i] = std::numeric_limits<float>::infinity();
+    const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+    for (const Obstacle& o : cells) {
+      const double dx = o.x - p.x, dy = o.y - p.y;
+      if (std::fabs(dx) > max_range || std::fabs(dy) > max_range) continue;
+      const double d = std::hypot(dx, dy);
+      if (d > max_range || d < 1e-6 || !keep(o)) continue;
+      const double lx = c * dx + s * dy, ly = -s * dx + c * dy;  // into the laser frame
+      // The cell stands for a patch of surface its own size: it covers the beams within its angular
+      // width (near the robot a cell seen from afar is wider than a beam; binned to one beam only,
+      // the patches of one surface would leave gaps between them).
+      const double bearing = std::atan2(ly, lx), half = std::atan2(0.5 * fine_, d);
+      const double first = std::ceil((bearing - half - angle_min) / increment - 0.5);
+      const double last = std::floor((bearing + half - angle_min) / increment + 0.5);
+      for (double b = std::max(first, 0.0); b <= last && b < static_cast<double>(beams); b += 1.0) {
+        float& v = out[static_cast<std::size_t>(b)];
+        v = std::min(v, static_cast<float>(d));
+      }
+    }
+  }
   static std::int64_t key(double x, double y, double cell) {
     const auto ix = static_cast<std::int64_t>(std::floor(x / cell)), iy = static_cast<std::int64_t>(std::floor(y / cell));
     return (ix << 32) ^ (iy & 0xffffffffLL);
@@ -170,11 +211,43 @@ class DriveMap {
     const auto it = std::lower_bound(frames.begin(), frames.end(), lo);
     return it != frames.end() && *it <= frame + window;
   }
+  static std::size_t frames_within(const std::vector<std::uint32_t>& frames, std::uint32_t frame, std::uint32_t window) {
+    const std::uint32_t lo = frame > window ? frame - window : 0;
+    return static_cast<std::size_t>(std::upper_bound(frames.begin(), frames.end(), frame + window) -
+                                    std::lower_bound(frames.begin(), frames.end(), lo));
+  }
   double fine_, coarse_;
-  std::vector<Obstacle> obstacles_;
+  std::vector<Obstacle> obstacles_, returns_;
+  std::unordered_map<std::int64_t, std::size_t> return_index_;
   std::unordered_map<std::int64_t, std::size_t> obstacle_index_;
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> seen_;
 };
+
+// How far a beam's own reading says it went: a no-return (+inf) or a dropout (NaN) past anything a
+// map holds, a "too close" (-inf) nowhere.
+inline double beam_reach(float reading) {
+  if (std::isnan(reading) || reading == std::numeric_limits<float>::infinity()) return std::numeric_limits<double>::infinity();
+  return std::max(0.0, static_cast<double>(reading));
+}
+
+// A surface the laser map holds at least this far before a beam's own return is one the beam went
+// past. Nearer to its own return, a neighbouring cell of the same surface (a wall met at a grazing
+// angle) would pull the label in.
+inline constexpr double passed_by = 0.3;
+
+// One beam's label with the drive's laser map (DriveMap::nearest_return): `surface`, the nearest cell
+// the laser returned from in several frames, bounds the label where the beam went past it.
+inline float label_with_returns(float label, float laser, float surface) {
+  return surface < beam_reach(laser) - passed_by ? groundtruth::fuse_beam(label, surface) : label;
+}
+
+// Whether the laser map doubts a beam's label: the laser returned from `stray`, a cell it returned
+// from in one frame or more, well before this beam's return, and the label does not reach it. One
+// return is not enough to label a surface there (noise, a person walking by), and too much to
+// label the way free: the beam is left out.
+inline bool doubted_by_returns(float label, float laser, float stray) {
+  return stray < beam_reach(laser) - passed_by && !(label <= stray + 0.05f);
+}
 
 // Appends the windows of one labelled scan that hold at least min_labelled labelled beams.
 inline void add_windows(const float* laser, const float* y, const float* mask, int beams, const Options& o, Pairs& out) {
