@@ -72,6 +72,10 @@ add_test(NAME train_fit_risk_calibration_test
 add_test(NAME train_recalibration_study_test
   COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/recalibration_study_check.py)
 
+# tools/train/finetune_gap.py (the fine-tuning study's gap table) on made-up tables whose answers are known.
+add_test(NAME train_finetune_gap_test
+  COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/finetune_gap_check.py)
+
 # Fine-tuning on a robot's own recording (docs/finetune.md), end to end on a tiny simulated drive:
 # hallucinate-sim record, hallucinate-label's refusals, tools/train/finetune.sh.
 if(TARGET hallucinate-train AND TARGET hallucinate-eval AND TARGET hallucinate-label AND TARGET hallucinate-sim)
