@@ -151,10 +151,11 @@ TEST_CASE("windows: every stride, the scan's far end too, only those with enough
   CHECK(none.count == 0);
 }
 
-TEST_CASE("the drive's laser returns: a surface returned from in two frames bounds a beam that went through it") {
+TEST_CASE("the drive's laser returns: a surface returned from in two other frames bounds a beam that went through it") {
   namespace labels = hallucinate::labels;
   const LaserSpec laser = LaserSpec::s300(541);
   const std::size_t ahead = static_cast<std::size_t>(std::lround(-laser.angle_min() / laser.angle_increment));
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
   // Glass 2 m ahead of the robot, a wall at 5 m behind it: the laser returns from the glass now and
   // then (frames 0 and 2 here) and otherwise from the wall.
   auto scan = [&](bool glass_return) {
@@ -164,55 +165,88 @@ TEST_CASE("the drive's laser returns: a surface returned from in two frames boun
   };
   const labels::DriveMap::Pose p{0, 0, 0};
   labels::DriveMap map(0.025, 0.1);
-  const std::vector<float> through = scan(false);
   for (std::uint32_t f = 0; f < 6; ++f) {
     const std::vector<float> r = scan(f == 0 || f == 2);
     map.add_scan(f, p, laser.angle_min(), laser.angle_increment, r.data(), r.size(), 8.0);
   }
   std::vector<float> surface(541), stray(541);
+  auto query = [&](std::uint32_t frame, std::uint32_t window, std::uint32_t min_frames, std::vector<float>& out) {
+    map.nearest_return(frame, window, min_frames, p, laser.angle_min(), laser.angle_increment, 541, 8.0, out.data());
+  };
   // Frame 1: both returns within 2 frames of it.
-  map.nearest_return(1, 2, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  query(1, 2, 2, surface);
   CHECK(surface[ahead] == doctest::Approx(2.0).epsilon(1e-6));
-  CHECK(labels::label_with_returns(through[ahead], through[ahead], surface[ahead]) == doctest::Approx(2.0));
-  // Frame 4: only frame 2's return lies within 2 frames: no surface of two frames, but a stray
-  // return, which leaves the beam out rather than labelling its way free.
-  map.nearest_return(4, 2, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
-  map.nearest_return(4, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, stray.data());
-  CHECK(surface[ahead] == doctest::Approx(5.0).epsilon(1e-3));  // the wall behind, not the glass
-  CHECK(stray[ahead] == doctest::Approx(2.0).epsilon(1e-6));
-  CHECK(labels::label_with_returns(through[ahead], through[ahead], surface[ahead]) == 5.0f);
-  CHECK(labels::doubted_by_returns(through[ahead], through[ahead], stray[ahead]));
-  // Frame 5: neither return is within 2 frames of it.
-  map.nearest_return(5, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  CHECK(labels::label_with_returns(5.0f, 5.0f, surface[ahead]) == doctest::Approx(2.0));
+  // Frame 2: its own return is left out, so only frame 0's counts: not two frames.
+  query(2, 2, 2, surface);
   CHECK(surface[ahead] == doctest::Approx(5.0).epsilon(1e-3));
-  CHECK_FALSE(labels::doubted_by_returns(2.0f, through[ahead], stray[ahead]));  // the label reaches it
+  // Frame 4: only frame 2's return lies within 2 frames: no surface of two frames (the wall behind
+  // is one), but a stray return, which leaves the beam out rather than labelling its way free.
+  query(4, 2, 2, surface);
+  query(4, 2, 1, stray);
+  CHECK(surface[ahead] == doctest::Approx(5.0).epsilon(1e-3));
+  CHECK(stray[ahead] == doctest::Approx(2.0).epsilon(1e-6));
+  CHECK(labels::label_with_returns(5.0f, 5.0f, surface[ahead]) == 5.0f);
+  CHECK(labels::doubted_by_returns(5.0f, 5.0f, stray[ahead]));
+  CHECK_FALSE(labels::doubted_by_returns(2.0f, 5.0f, stray[ahead]));   // the label reaches it
+  CHECK_FALSE(labels::doubted_by_returns(2.04f, 5.0f, stray[ahead]));  // within 5 cm of it
+  CHECK(labels::doubted_by_returns(2.1f, 5.0f, stray[ahead]));
+  // The window's far end is inside it: frame 0 sees frame 2 with a window of 2, not of 1.
+  query(0, 2, 1, stray);
+  CHECK(stray[ahead] == doctest::Approx(2.0).epsilon(1e-6));
+  query(0, 1, 1, stray);
+  CHECK(stray[ahead] == doctest::Approx(5.0).epsilon(1e-3));
+  // Frame 5: neither glass return is within 2 frames of it.
+  query(5, 2, 1, stray);
+  CHECK(stray[ahead] == doctest::Approx(5.0).epsilon(1e-3));
   // The wall's own cells, on the beam's own return, neither pull the label in nor doubt it.
   const std::size_t beside = ahead + 40;
   CHECK(stray[beside] == doctest::Approx(5.0).epsilon(1e-3));
   CHECK(labels::label_with_returns(5.0f, 5.0f, stray[beside]) == 5.0f);
   CHECK_FALSE(labels::doubted_by_returns(5.0f, 5.0f, stray[beside]));
-  // Nor a surface just before the return (a neighbouring cell of a wall met at a grazing angle).
+  // Nor a surface less than 0.3 m before the return (a neighbouring cell of a wall met at a grazing
+  // angle); one more than 0.3 m before it bounds the label.
   CHECK(labels::label_with_returns(5.0f, 5.0f, 4.8f) == 5.0f);
   CHECK_FALSE(labels::doubted_by_returns(5.0f, 5.0f, 4.8f));
-  // A beam with no return (+inf) or a dropout (NaN) went past the surface; a "too close" did not.
-  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  CHECK(labels::label_with_returns(5.0f, 5.0f, 4.65f) == 4.65f);
+  CHECK(labels::doubted_by_returns(5.0f, 5.0f, 4.65f));
+  // A beam with no return (+inf) or a dropout (NaN) went past the surface; a "too close" (-inf) did not.
   CHECK(labels::label_with_returns(inf, inf, 2.0f) == 2.0f);
+  CHECK(labels::label_with_returns(5.0f, inf, 2.0f) == 2.0f);
   CHECK(labels::label_with_returns(nan, nan, 2.0f) == 2.0f);
-  CHECK(labels::label_with_returns(-inf, -inf, 2.0f) == -inf);
+  CHECK(labels::label_with_returns(5.0f, -inf, 2.0f) == 5.0f);
+  CHECK(labels::doubted_by_returns(inf, inf, 2.0f));
+  CHECK(labels::doubted_by_returns(nan, nan, 2.0f));
+  CHECK_FALSE(labels::doubted_by_returns(5.0f, -inf, 2.0f));
+
   // Two returns in one cell from one frame are one frame's: no surface.
   labels::DriveMap once(0.025, 0.1);
-  std::vector<float> two(541, std::numeric_limits<float>::infinity());
+  std::vector<float> two(541, inf);
   two[ahead] = two[ahead + 1] = 1.0125f;  // both in the cell x 1.000 .. 1.025, y 0 .. 0.025
   once.add_scan(0, p, laser.angle_min(), laser.angle_increment, two.data(), two.size(), 8.0);
-  once.nearest_return(0, 2, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  once.nearest_return(1, 2, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
   CHECK(std::isinf(surface[ahead]));
-  once.nearest_return(0, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  once.nearest_return(1, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
   CHECK(surface[ahead] == doctest::Approx(1.0125).epsilon(1e-4));
+
+  // A cell covers the beams within its width: a table leg's 2.5 cm cell 1 m ahead spans 1.4 degrees,
+  // the leg's beam and one on either side, not two.
+  labels::DriveMap leg(0.025, 0.1);
+  std::vector<float> r(541, 5.0f);
+  r[ahead] = 1.0f;
+  for (std::uint32_t f = 0; f < 3; ++f) leg.add_scan(f, p, laser.angle_min(), laser.angle_increment, r.data(), r.size(), 8.0);
+  leg.nearest_return(3, 3, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, surface.data());
+  CHECK(surface[ahead] == doctest::Approx(1.0).epsilon(1e-4));
+  CHECK(surface[ahead - 1] == doctest::Approx(1.0).epsilon(1e-3));
+  CHECK(surface[ahead + 1] == doctest::Approx(1.0).epsilon(1e-3));
+  CHECK(surface[ahead - 2] == doctest::Approx(5.0).epsilon(1e-3));
+  CHECK(surface[ahead + 2] == doctest::Approx(5.0).epsilon(1e-3));
+
   // Returns beyond the map's reach are not kept.
   labels::DriveMap near_only(0.025, 0.1);
-  const std::vector<float> r = scan(true);
-  for (std::uint32_t f = 0; f < 2; ++f) near_only.add_scan(f, p, laser.angle_min(), laser.angle_increment, r.data(), r.size(), 4.0);
-  near_only.nearest_return(1, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, stray.data());
+  const std::vector<float> g = scan(true);
+  for (std::uint32_t f = 0; f < 2; ++f) near_only.add_scan(f, p, laser.angle_min(), laser.angle_increment, g.data(), g.size(), 4.0);
+  near_only.nearest_return(2, 2, 1, p, laser.angle_min(), laser.angle_increment, 541, 8.0, stray.data());
   CHECK(stray[ahead] == doctest::Approx(2.0).epsilon(1e-6));
   CHECK(std::isinf(stray[beside]));
 }

@@ -2,7 +2,9 @@
 """The fine-tuning pipeline end to end on a tiny simulated drive (docs/finetune.md): hallucinate-sim
 record, hallucinate-label, tools/train/finetune.sh. Fails (non-zero exit, a line per failure) when: a
 recording the labeller cannot read (no folder, a missing key, a laser off the model's 0.5 degree grid,
-a rate of 0, a NaN pose, --labels truth without truth.npy) is not refused with one error line and no output folder; the labels
+a rate of 0, a NaN pose, --labels truth without truth.npy) or a command line the map cannot use (--laser-map
+without --accumulate or with --labels truth, --min-return-frames without the laser map) is not refused with one
+error line and no output folder; the labels
 lack a label mask with both labelled and unlabelled beams, or labels.txt its figures; finetune.sh
 does not write a model that hallucinate-eval loads, that says it was trained with a label mask, and
 that differs from the model it started from."""
@@ -66,6 +68,16 @@ def main():
     one_line_error(run([label, broken, "--out", w("bad"), "--accumulate", "10"], expect=1), "NaN pose", "frame 3")
     os.remove(os.path.join(broken, "truth.npy"))
     one_line_error(run([label, broken, "--out", w("bad"), "--labels", "truth"], expect=1), "no truth", "truth.npy")
+    # The map's options without the map, or with numbers it cannot use: a bad command line (exit 2).
+    for args, needle in (
+            (["--laser-map", "4"], "--accumulate"),
+            (["--min-points", "3"], "--accumulate"),
+            (["--accumulate", "10", "--labels", "truth", "--laser-map", "4"], "--labels truth"),
+            (["--laser-map", "4", "--labels", "truth"], "--labels truth"),
+            (["--accumulate", "10", "--laser-map", "0", "--min-return-frames", "3"], "--laser-map > 0"),
+            (["--accumulate", "10", "--laser-map", "-1"], "--laser-map"),
+            (["--accumulate", "10", "--min-return-frames", "0"], "--min-return-frames")):
+        one_line_error(run([label, w("rec"), "--out", w("bad"), *args], expect=2), " ".join(args), needle)
     check(not os.path.exists(w("bad")), "a refused recording left an output folder")
 
     # The pipeline: finetune.sh labels (accumulated) and trains one epoch.

@@ -34,9 +34,10 @@ const char* usage =
     "A 2.5 cm map cell with fewer than MIN-POINTS depth points over the drive is taken for depth noise.\n"
     "--laser-map METRES (default MAP-RANGE; 0: off, with --accumulate): the laser's own returns within\n"
     "METRES go into the map too. A cell the laser returned from in MIN-RETURN-FRAMES frames (default 2)\n"
-    "within S seconds, 0.3 m or more before a beam's own return, bounds that beam's label: the beam\n"
-    "went through it (glass, which the depth camera sees through) or was lost on it. A cell it returned\n"
-    "from in fewer frames, that far before the return and before the label, leaves the beam unlabelled.\n"
+    "within S seconds, more than 0.3 m before a beam's own return, bounds that beam's label: the beam\n"
+    "went through it (glass, which the depth camera sees through) or was lost on it; a beam with no return\n"
+    "went past every cell. A cell it returned from in fewer frames, that far before the return and the\n"
+    "label, leaves the beam unlabelled. The scan's own returns are left out.\n"
     "--labels truth (simulated recordings only): every beam from truth.npy, for a reference run.\n";
 
 struct Array {
@@ -80,9 +81,16 @@ int run(int argc, char** argv) {
   const double accumulate = a.number("--accumulate", 0.0), map_range = a.number("--map-range", 8.0);
   if (!(accumulate >= 0)) throw Failure("--accumulate must be >= 0 seconds", 2);
   if (!(map_range > 0.3)) throw Failure("--map-range must exceed the robot radius (0.3 m)", 2);
-  if (accumulate > 0 && o.from_truth) throw Failure("--accumulate labels from the camera; not with --labels truth", 2);
-  if ((a.has("--laser-map") || a.has("--min-return-frames")) && accumulate <= 0)
-    throw Failure("--laser-map and --min-return-frames read the drive's map: give --accumulate too", 2);
+  const bool map_options = a.has("--laser-map") || a.has("--min-return-frames") || a.has("--min-points");
+  if ((accumulate > 0 || map_options) && o.from_truth)
+    throw Failure("--accumulate and the map's options label from the camera; not with --labels truth", 2);
+  if (map_options && accumulate <= 0)
+    throw Failure("--laser-map, --min-return-frames and --min-points belong to the drive's map: give --accumulate too", 2);
+  const auto min_points = static_cast<std::uint32_t>(a.integer("--min-points", 3, 1, 1000000));
+  const auto min_return_frames = static_cast<std::uint32_t>(a.integer("--min-return-frames", 2, 1, 1000000));
+  const double laser_map = accumulate > 0 ? a.number("--laser-map", map_range) : 0.0;
+  if (!(laser_map >= 0)) throw Failure("--laser-map must be >= 0 metres", 2);
+  if (laser_map == 0 && a.has("--min-return-frames")) throw Failure("--min-return-frames needs the laser map (--laser-map > 0)", 2);
 
   std::ifstream info_file(dir + "/recording.txt");
   if (!info_file) throw Failure("cannot open '" + dir + "/recording.txt'");
@@ -108,15 +116,13 @@ int run(int argc, char** argv) {
   const std::vector<char> view = labels::camera_view(r);
   Array poses;
   labels::DriveMap map;
-  const auto window = static_cast<std::uint32_t>(std::llround(accumulate * r.rate));
+  // At most the whole drive (a longer window sees no more, and keeps frame + window in range).
+  const auto window = static_cast<std::uint32_t>(std::min<double>(std::round(accumulate * r.rate), static_cast<double>(r.frames)));
   auto pose_of = [&](std::size_t f) {
     const float* p = poses.values.data() + 3 * f;
     return labels::DriveMap::Pose{p[0], p[1], p[2]};
   };
-  map.min_points = static_cast<std::uint32_t>(a.integer("--min-points", 3, 1, 1000000));
-  const auto min_return_frames = static_cast<std::uint32_t>(a.integer("--min-return-frames", 2, 1, 1000000));
-  const double laser_map = accumulate > 0 ? a.number("--laser-map", map_range) : 0.0;
-  if (!(laser_map >= 0)) throw Failure("--laser-map must be >= 0 metres", 2);
+  map.min_points = min_points;
   if (accumulate > 0) {
     poses = read(dir + "/poses.npy", r.frames, 3);
     for (std::size_t i = 0; i < poses.values.size(); ++i)
@@ -138,7 +144,7 @@ int run(int argc, char** argv) {
   std::size_t labelled = 0;
   // Against the truth, on labelled beams: hidden obstacles (the laser reads > 0.2 m beyond the truth)
   // and the labels that catch them (within 0.2 m); labels more than 0.2 m nearer than the truth.
-  std::size_t hidden = 0, caught = 0, too_near = 0, within = 0;
+  std::size_t hidden = 0, caught = 0, too_near = 0, within = 0, unlabelled_hidden = 0;
   for (std::size_t f = 0; f < r.frames; ++f) {
     const float* laser = scans.values.data() + f * r.laser_beams;
     labels::label_scan(r, laser, o.from_truth ? nullptr : depth.values.data() + f * depth.cols,
@@ -169,12 +175,15 @@ int run(int argc, char** argv) {
       }
     }
     for (std::size_t i = 0; i < r.laser_beams; ++i) {
-      if (mask[i] == 0.f) continue;
-      ++labelled;
-      if (!has_truth || o.from_truth) continue;
       const double cap = r.range_max;
       auto metres = [cap](float v) { return std::isfinite(v) ? std::min(double(v), cap) : cap; };
-      const double t = metres(truth.values[f * r.laser_beams + i]), l = metres(y[i]), x = metres(laser[i]);
+      const bool measured = has_truth && !o.from_truth;
+      const double t = measured ? metres(truth.values[f * r.laser_beams + i]) : 0.0, x = metres(laser[i]);
+      if (measured && mask[i] == 0.f) unlabelled_hidden += x - t > 0.2;
+      if (mask[i] == 0.f) continue;
+      ++labelled;
+      if (!measured) continue;
+      const double l = metres(y[i]);
       if (x - t > 0.2) {
         ++hidden;
         caught += l - t <= 0.2;
@@ -212,10 +221,12 @@ int run(int argc, char** argv) {
   if (has_truth && !o.from_truth) {
     std::snprintf(line, sizeof line,
                   "label_quality against truth.npy: %.1f %% of labelled beams within 0.05 m; hidden obstacles caught %.1f %% "
-                  "(%zu beams); labels > 0.2 m too near %.2f %%\n",
+                  "(%zu beams); labels > 0.2 m too near %.2f %%; of the drive's %zu hidden obstacle beams %zu caught, %zu labelled wrong, "
+                  "%zu unlabelled\n",
                   100.0 * double(within) / double(std::max<std::size_t>(1, labelled)),
                   100.0 * double(caught) / double(std::max<std::size_t>(1, hidden)), hidden,
-                  100.0 * double(too_near) / double(std::max<std::size_t>(1, labelled)));
+                  100.0 * double(too_near) / double(std::max<std::size_t>(1, labelled)), hidden + unlabelled_hidden, caught,
+                  hidden - caught, unlabelled_hidden);
     text += line;
   }
   {

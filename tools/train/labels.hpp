@@ -97,18 +97,7 @@ class DriveMap {
       const double mx = p.x + c * x - s * y, my = p.y + s * x + c * y;
       note(seen_[key(mx, my, coarse_)], frame);
       if (z < band.eps) return;  // the floor
-      const auto k = key(mx, my, fine_);
-      auto it = obstacle_index_.find(k);
-      if (it == obstacle_index_.end()) {
-        it = obstacle_index_.emplace(k, obstacles_.size()).first;
-        obstacles_.push_back({0.0, 0.0, {}});
-      }
-      Obstacle& o = obstacles_[it->second];
-      note(o.frames, frame);
-      // The cell's place is the mean of its points, not its centre.
-      ++o.points;
-      o.x += (mx - o.x) / o.points;
-      o.y += (my - o.y) / o.points;
+      obstacles_.add_point(key(mx, my, fine_), mx, my, frame);
     });
     if (!st) throw std::runtime_error(std::string("depth image: ") + st.message());
   }
@@ -117,8 +106,8 @@ class DriveMap {
   // within `window` frames and `max_range` metres (+inf: none).
   void nearest(std::uint32_t frame, std::uint32_t window, Pose p, double angle_min, double increment, std::size_t beams,
                double max_range, float* out) const {
-    nearest_of(obstacles_, [&](const Obstacle& o) { return o.points >= min_points && within(o.frames, frame, window); }, p,
-               angle_min, increment, beams, max_range, out);
+    nearest_of(obstacles_, [&](const Cell& o) { return o.points >= min_points && within(o.frames, frame, window); },
+               p, angle_min, increment, beams, max_range, out);
   }
 
   // Whether the camera saw every 5 cm of the ray from `from` to `to` metres at `bearing` (laser frame)
@@ -143,53 +132,67 @@ class DriveMap {
       if (!(r > 0.0 && r <= reach)) continue;  // no return (inf, NaN), or too far to place well
       const double a = p.yaw + angle_min + static_cast<double>(i) * increment;
       const double mx = p.x + r * std::cos(a), my = p.y + r * std::sin(a);
-      const auto k = key(mx, my, fine_);
-      auto it = return_index_.find(k);
-      if (it == return_index_.end()) {
-        it = return_index_.emplace(k, returns_.size()).first;
-        returns_.push_back({0.0, 0.0, {}});
-      }
-      Obstacle& o = returns_[it->second];
-      note(o.frames, frame);
-      ++o.points;
-      o.x += (mx - o.x) / o.points;
-      o.y += (my - o.y) / o.points;
+      returns_.add_point(key(mx, my, fine_), mx, my, frame);
     }
   }
 
-  // Per beam: the distance to the nearest cell the laser returned from in at least
-  // `min_return_frames` frames within `window` frames of `frame` (+inf: none). One frame's stray
-  // returns (noise, a mixed pixel) do not make a surface.
+  // Per beam: the distance to the nearest cell the laser returned from in at least `min_frames`
+  // frames within `window` frames of `frame`, the frame itself left out (+inf: none). A cell covers
+  // the beams within its width, as a camera cell does: glass returns are sparse, and binned to one
+  // beam each they leave most of a glass wall's beams uncovered (in the study's second building a
+  // third of the hidden beams caught instead of three quarters). The price is a thin obstacle's
+  // cell reaching the beams beside it near the robot (a 2.5 cm cell is wider than a beam within
+  // 2.9 m), which went past it: a few tenths of a point more labels that are too near
+  // (docs/finetune.md).
   void nearest_return(std::uint32_t frame, std::uint32_t window, std::uint32_t min_frames, Pose p, double angle_min,
                       double increment, std::size_t beams, double max_range, float* out) const {
-    nearest_of(returns_, [&](const Obstacle& o) { return frames_within(o.frames, frame, window) >= min_frames; }, p,
-               angle_min, increment, beams, max_range, out);
+    nearest_of(returns_, [&](const Cell& o) { return frames_within(o.frames, frame, window, true) >= min_frames; },
+               p, angle_min, increment, beams, max_range, out);
   }
 
   std::size_t obstacle_cells() const noexcept { return obstacles_.size(); }
   std::uint32_t min_points = 1;  // a cell with fewer points over the drive is taken for depth noise
 
  private:
-  struct Obstacle {
-    double x, y;
+  // A map cell: where its points lie (their mean, not the cell's centre), how many, and the frames
+  // they came from, in order.
+  struct Cell {
+    double x = 0, y = 0;
     std::vector<std::uint32_t> frames;
     std::uint32_t points = 0;
   };
-  // Per beam the distance to the nearest cell of `cells` that `keep` accepts.
+  struct Cells {
+    std::vector<Cell> list;
+    std::unordered_map<std::int64_t, std::size_t> index;
+    std::size_t size() const noexcept { return list.size(); }
+    void add_point(std::int64_t k, double x, double y, std::uint32_t frame) {
+      auto it = index.find(k);
+      if (it == index.end()) {
+        it = index.emplace(k, list.size()).first;
+        list.emplace_back();
+      }
+      Cell& c = list[it->second];
+      note(c.frames, frame);
+      ++c.points;
+      c.x += (x - c.x) / c.points;
+      c.y += (y - c.y) / c.points;
+    }
+  };
+  // Per beam the distance to the nearest cell of `cells` that `keep` accepts. A cell stands for a
+  // patch of surface its own size: it covers the beams within its angular width (near the robot a
+  // cell is wider than a beam; binned to one beam only, the patches of one surface would leave gaps
+  // between them).
   template <class Keep>
-  void nearest_of(const std::vector<Obstacle>& cells, Keep keep, Pose p, double angle_min, double increment,
+  void nearest_of(const Cells& cells, Keep keep, Pose p, double angle_min, double increment,
                   std::size_t beams, double max_range, float* out) const {
     for (std::size_t i = 0; i < beams; ++i) out[i] = std::numeric_limits<float>::infinity();
     const double c = std::cos(p.yaw), s = std::sin(p.yaw);
-    for (const Obstacle& o : cells) {
+    for (const Cell& o : cells.list) {
       const double dx = o.x - p.x, dy = o.y - p.y;
       if (std::fabs(dx) > max_range || std::fabs(dy) > max_range) continue;
       const double d = std::hypot(dx, dy);
       if (d > max_range || d < 1e-6 || !keep(o)) continue;
       const double lx = c * dx + s * dy, ly = -s * dx + c * dy;  // into the laser frame
-      // The cell stands for a patch of surface its own size: it covers the beams within its angular
-      // width (near the robot a cell seen from afar is wider than a beam; binned to one beam only,
-      // the patches of one surface would leave gaps between them).
       const double bearing = std::atan2(ly, lx), half = std::atan2(0.5 * fine_, d);
       const double first = std::ceil((bearing - half - angle_min) / increment - 0.5);
       const double last = std::floor((bearing + half - angle_min) / increment + 0.5);
@@ -206,20 +209,22 @@ class DriveMap {
   static void note(std::vector<std::uint32_t>& frames, std::uint32_t frame) {
     if (frames.empty() || frames.back() != frame) frames.push_back(frame);  // frames arrive in order
   }
-  static bool within(const std::vector<std::uint32_t>& frames, std::uint32_t frame, std::uint32_t window) {
+  // How many of `frames` lie within `window` frames of `frame` (both ends included), `frame` itself
+  // left out if asked.
+  static std::size_t frames_within(const std::vector<std::uint32_t>& frames, std::uint32_t frame, std::uint32_t window,
+                                   bool leave_out_frame = false) {
     const std::uint32_t lo = frame > window ? frame - window : 0;
-    const auto it = std::lower_bound(frames.begin(), frames.end(), lo);
-    return it != frames.end() && *it <= frame + window;
+    const std::uint64_t hi = std::uint64_t{frame} + window;  // no wrap past 2^32
+    const auto first = std::lower_bound(frames.begin(), frames.end(), lo);
+    const auto last = std::upper_bound(first, frames.end(), hi, [](std::uint64_t v, std::uint32_t f) { return v < f; });
+    const auto n = static_cast<std::size_t>(last - first);
+    return leave_out_frame && std::binary_search(first, last, frame) ? n - 1 : n;
   }
-  static std::size_t frames_within(const std::vector<std::uint32_t>& frames, std::uint32_t frame, std::uint32_t window) {
-    const std::uint32_t lo = frame > window ? frame - window : 0;
-    return static_cast<std::size_t>(std::upper_bound(frames.begin(), frames.end(), frame + window) -
-                                    std::lower_bound(frames.begin(), frames.end(), lo));
+  static bool within(const std::vector<std::uint32_t>& frames, std::uint32_t frame, std::uint32_t window) {
+    return frames_within(frames, frame, window) > 0;
   }
   double fine_, coarse_;
-  std::vector<Obstacle> obstacles_, returns_;
-  std::unordered_map<std::int64_t, std::size_t> return_index_;
-  std::unordered_map<std::int64_t, std::size_t> obstacle_index_;
+  Cells obstacles_, returns_;
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> seen_;
 };
 
