@@ -235,7 +235,7 @@ inline double beam_reach(float reading) {
   return std::max(0.0, static_cast<double>(reading));
 }
 
-// A surface the laser map holds at least this far before a beam's own return is one the beam went
+// A surface the laser map holds more than this far before a beam's own return is one the beam went
 // past. Nearer to its own return, a neighbouring cell of the same surface (a wall met at a grazing
 // angle) would pull the label in.
 inline constexpr double passed_by = 0.3;
