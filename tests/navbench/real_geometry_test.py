@@ -2,7 +2,9 @@
 4 m ahead seen from top to bottom, a table top 2 m ahead whose legs stand outside the beams, and a
 region the scanner never saw down to the floor."""
 import os
+import subprocess
 import sys
+import tempfile
 import unittest
 
 import numpy as np
@@ -51,6 +53,39 @@ class RealGeometry(unittest.TestCase):
         self.assertEqual(miss, 0.0)
         r2, *_ = rg.score(x, y, out, np.array([[True, False]]))
         self.assertEqual(r2, 0.0)
+
+    def test_risk_levels_reach_the_cli(self):
+        # The whole script on this cloud (as both scans) with a stand-in CLI that logs its arguments:
+        # one row per model and level, each run with its --risk; a level outside (0, 1) is refused.
+        with tempfile.TemporaryDirectory() as d:
+            for k in (1, 2):
+                np.save(os.path.join(d, f"pcl_room_scan{k}_leveled_xyz.npy"), self.cloud)
+            log = os.path.join(d, "calls.txt")
+            cli = os.path.join(d, "cli.py")
+            with open(cli, "w") as f:
+                f.write(f"#!{sys.executable}\nimport sys\nimport numpy as np\n"
+                        f"open({log!r}, 'a').write(' '.join(sys.argv[1:]) + '\\n')\n"
+                        "a = sys.argv[1:]\nnp.save(a[a.index('-o') + 1], np.load(a[2]))\n")
+            os.chmod(cli, 0o755)
+            script = os.path.join(os.path.dirname(__file__), "../../tools/navbench/real_geometry.py")
+            run = lambda *extra: subprocess.run([sys.executable, script, "--cli", cli, "--real-3d", d, "--poses", "3",  # noqa: E731
+                                                 "--weights", "m=W.safetensors", *extra], capture_output=True, text=True)
+            p = run("--risk", "0.25,0.5")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            rows = [line.split("|")[3].strip() for line in p.stdout.splitlines() if line.startswith("| 1 |")]
+            self.assertEqual(rows, ["raw laser", "m a=0.25", "m a=0.5"])
+            calls = open(log).read().splitlines()
+            self.assertEqual(len(calls), 4)
+            self.assertTrue(all("--weights W.safetensors" in c for c in calls))
+            self.assertEqual([c.split("--risk ")[1] for c in calls], ["0.25", "0.5", "0.25", "0.5"])
+            os.remove(log)
+            p = run()
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertNotIn("--risk", open(log).read())
+            for bad in ("1.5", "0", "x"):
+                p = run("--risk", bad)
+                self.assertNotEqual(p.returncode, 0)
+                self.assertIn("--risk", p.stderr.strip().splitlines()[-1])
 
 
 if __name__ == "__main__":

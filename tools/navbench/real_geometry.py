@@ -20,7 +20,10 @@ default fusion), and scored on the counted beams: RMSLE on scaled ranges, near m
 as the navigation benchmark defines them.
 
     /usr/bin/python3 tools/navbench/real_geometry.py --cli build/tools/cli/hallucinate \
-        [--weights NAME=FILE ...] [--real-3d ../shared/data/real-3d] [--poses 200]
+        [--weights NAME=FILE ...] [--risk A,B,...] [--real-3d ../shared/data/real-3d] [--poses 200]
+
+--risk A,B,...: every distributional model at each risk level a (`hallucinate --risk A`, through the
+file's risk calibration), one row each; without it, at the file's default level.
 """
 import argparse
 import os
@@ -153,7 +156,14 @@ def main():
     ap.add_argument("--real-3d", default=os.path.join(os.path.dirname(__file__), "../../../shared/data/real-3d"))
     ap.add_argument("--poses", type=int, default=200)
     ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--risk", default="", help="A,B,...: each model at these risk levels (default: its own)")
     a = ap.parse_args()
+    try:
+        levels = [float(v) for v in a.risk.split(",")] if a.risk else []
+    except ValueError:
+        ap.error(f"--risk: not a list of numbers: {a.risk}")
+    if not all(0 < v < 1 for v in levels):
+        ap.error(f"--risk: every level must lie in (0, 1): {a.risk}")
     files = [os.path.join(a.real_3d, f"pcl_room_scan{k}_leveled_xyz.npy") for k in (1, 2)]
     if not all(os.path.exists(f) for f in files):
         print(f"real_geometry: no real 3D scans in {a.real_3d}; skipped")
@@ -169,10 +179,12 @@ def main():
             np.save(xin, x)
             rows = [("raw laser", x)]
             for name, w in models:
-                out = os.path.join(tmp, "out.npy")
-                cmd = [a.cli, "--mode", "fused", xin, "-o", out] + (["--weights", w] if w else [])
-                subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-                rows.append((name, np.load(out)))
+                for level in levels or [None]:
+                    out = os.path.join(tmp, "out.npy")
+                    cmd = [a.cli, "--mode", "fused", xin, "-o", out] + (["--weights", w] if w else [])
+                    cmd += ["--risk", f"{level:g}"] if level is not None else []
+                    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+                    rows.append((name if level is None else f"{name} a={level:g}", np.load(out)))
             for name, o in rows:
                 r, miss, ph, nh, nr = score(x, y, o, m)
                 print(f"| {k} | {int(m.sum())} of {m.size} | {name} | {r:.4f} | {miss:.2f} ({nh}) | {ph:.2f} ({nr}) |")
