@@ -82,6 +82,12 @@ class RealGeometry(unittest.TestCase):
             p = run()
             self.assertEqual(p.returncode, 0, p.stderr)
             self.assertNotIn("--risk", open(log).read())
+            # A model the CLI refuses (here: any --weights named 'point'): its one line, no traceback.
+            with open(cli, "a") as f:
+                f.write("if 'point' in ' '.join(a): sys.exit('hallucinate: --risk needs a distributional head')\n")
+            p = run("--risk", "0.5", "--weights", "p=point.safetensors")
+            self.assertNotEqual(p.returncode, 0)
+            self.assertEqual(p.stderr.strip().splitlines(), ["real_geometry: p: hallucinate: --risk needs a distributional head"])
             for bad in ("1.5", "0", "x"):
                 p = run("--risk", bad)
                 self.assertNotEqual(p.returncode, 0)

@@ -22,8 +22,9 @@ as the navigation benchmark defines them.
     /usr/bin/python3 tools/navbench/real_geometry.py --cli build/tools/cli/hallucinate \
         [--weights NAME=FILE ...] [--risk A,B,...] [--real-3d ../shared/data/real-3d] [--poses 200]
 
---risk A,B,...: every distributional model at each risk level a (`hallucinate --risk A`, through the
-file's risk calibration), one row each; without it, at the file's default level.
+--risk A,B,...: every model at each risk level a (`hallucinate --risk A`, through the file's risk
+calibration), one row each; without it, at the file's default level. A point model takes no --risk:
+the CLI's refusal is printed as one line.
 """
 import argparse
 import os
@@ -183,7 +184,10 @@ def main():
                     out = os.path.join(tmp, "out.npy")
                     cmd = [a.cli, "--mode", "fused", xin, "-o", out] + (["--weights", w] if w else [])
                     cmd += ["--risk", f"{level:g}"] if level is not None else []
-                    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+                    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                    if p.returncode != 0:  # e.g. --risk on a point model: the CLI's own line
+                        lines = p.stderr.strip().splitlines()
+                        sys.exit(f"real_geometry: {name}: {lines[-1] if lines else f'exit {p.returncode}'}")
                     rows.append((name if level is None else f"{name} a={level:g}", np.load(out)))
             for name, o in rows:
                 r, miss, ph, nh, nr = score(x, y, o, m)
