@@ -12,15 +12,12 @@ import subprocess
 import sys
 import tempfile
 
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-tool = os.path.join(root, "tools", "train", "finetune_gap.py")
-failures = []
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
+sys.path.insert(0, HERE)
+from cli_check import check, failures  # noqa: E402
 
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
+tool = os.path.join(HERE, "..", "..", "tools", "train", "finetune_gap.py")
 
 
 def table(path, rows):
