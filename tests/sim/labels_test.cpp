@@ -196,6 +196,12 @@ TEST_CASE("the drive's laser returns: a surface returned from in two other frame
   CHECK(stray[ahead] == doctest::Approx(2.0).epsilon(1e-6));
   query(0, 1, 1, stray);
   CHECK(stray[ahead] == doctest::Approx(5.0).epsilon(1e-3));
+  // One pass gives both: the two-frame surface and the stray return, as the two calls above.
+  std::vector<float> both_surface(541), both_stray(541);
+  map.nearest_return(4, 2, 2, p, laser.angle_min(), laser.angle_increment, 541, 8.0, both_surface.data(), both_stray.data());
+  query(4, 2, 1, stray);
+  CHECK(both_surface == surface);
+  CHECK(both_stray == stray);
   // Frame 5: neither glass return is within 2 frames of it.
   query(5, 2, 1, stray);
   CHECK(stray[ahead] == doctest::Approx(5.0).epsilon(1e-3));

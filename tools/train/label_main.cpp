@@ -153,9 +153,7 @@ int run(int argc, char** argv) {
       const auto frame = static_cast<std::uint32_t>(f);
       map.nearest(frame, window, pose_of(f), r.laser_angle_min, r.laser_angle_increment, r.laser_beams, map_range, near.data());
       map.nearest_return(frame, window, min_return_frames, pose_of(f), r.laser_angle_min, r.laser_angle_increment,
-                         r.laser_beams, laser_map, returned.data());
-      map.nearest_return(frame, window, 1, pose_of(f), r.laser_angle_min, r.laser_angle_increment, r.laser_beams, laser_map,
-                         stray.data());
+                         r.laser_beams, laser_map, returned.data(), stray.data());
       for (std::size_t i = 0; i < r.laser_beams; ++i) {
         // The camera's map, then the laser's: a surface it returned from elsewhere in the drive, which
         // this beam went through (glass) or was lost on.

@@ -106,8 +106,10 @@ class DriveMap {
   // within `window` frames and `max_range` metres (+inf: none).
   void nearest(std::uint32_t frame, std::uint32_t window, Pose p, double angle_min, double increment, std::size_t beams,
                double max_range, float* out) const {
-    nearest_of(obstacles_, [&](const Cell& o) { return o.points >= min_points && within(o.frames, frame, window); },
-               p, angle_min, increment, beams, max_range, out);
+    for (std::size_t i = 0; i < beams; ++i) out[i] = std::numeric_limits<float>::infinity();
+    cover(
+        obstacles_, [&](const Cell& o) { return o.points >= min_points && within(o.frames, frame, window); }, p, angle_min,
+        increment, beams, max_range, [&](bool, std::size_t b, float d) { out[b] = std::min(out[b], d); });
   }
 
   // Whether the camera saw every 5 cm of the ray from `from` to `to` metres at `bearing` (laser frame)
@@ -144,10 +146,20 @@ class DriveMap {
   // cell reaching the beams beside it near the robot (a 2.5 cm cell is wider than a beam within
   // 2.9 m), which went past it: a few tenths of a point more labels that are too near
   // (docs/finetune.md).
+  // With `stray` also the distance to the nearest cell returned from in any of those frames, from
+  // the same pass.
   void nearest_return(std::uint32_t frame, std::uint32_t window, std::uint32_t min_frames, Pose p, double angle_min,
-                      double increment, std::size_t beams, double max_range, float* out) const {
-    nearest_of(returns_, [&](const Cell& o) { return frames_within(o.frames, frame, window, true) >= min_frames; },
-               p, angle_min, increment, beams, max_range, out);
+                      double increment, std::size_t beams, double max_range, float* out, float* stray = nullptr) const {
+    for (std::size_t i = 0; i < beams; ++i) {
+      out[i] = std::numeric_limits<float>::infinity();
+      if (stray) stray[i] = out[i];
+    }
+    cover(
+        returns_, [&](const Cell& o) { return frames_within(o.frames, frame, window, true); }, p, angle_min, increment,
+        beams, max_range, [&](std::size_t frames, std::size_t b, float d) {
+          if (frames >= min_frames) out[b] = std::min(out[b], d);
+          if (stray) stray[b] = std::min(stray[b], d);
+        });
   }
 
   std::size_t obstacle_cells() const noexcept { return obstacles_.size(); }
@@ -178,28 +190,27 @@ class DriveMap {
       c.y += (y - c.y) / c.points;
     }
   };
-  // Per beam the distance to the nearest cell of `cells` that `keep` accepts. A cell stands for a
-  // patch of surface its own size: it covers the beams within its angular width (near the robot a
-  // cell is wider than a beam; binned to one beam only, the patches of one surface would leave gaps
-  // between them).
-  template <class Keep>
-  void nearest_of(const Cells& cells, Keep keep, Pose p, double angle_min, double increment,
-                  std::size_t beams, double max_range, float* out) const {
-    for (std::size_t i = 0; i < beams; ++i) out[i] = std::numeric_limits<float>::infinity();
+  // Calls put(kept, beam, distance) for every beam each cell of `cells` covers, where kept =
+  // keep(cell) and the cell is skipped when it is false or 0. A cell stands for a patch of surface its
+  // own size: it covers the beams within its angular width (near the robot a cell is wider than a
+  // beam; binned to one beam only, the patches of one surface would leave gaps between them).
+  template <class Keep, class Put>
+  void cover(const Cells& cells, Keep keep, Pose p, double angle_min, double increment, std::size_t beams,
+             double max_range, Put put) const {
     const double c = std::cos(p.yaw), s = std::sin(p.yaw);
     for (const Cell& o : cells.list) {
       const double dx = o.x - p.x, dy = o.y - p.y;
       if (std::fabs(dx) > max_range || std::fabs(dy) > max_range) continue;
       const double d = std::hypot(dx, dy);
-      if (d > max_range || d < 1e-6 || !keep(o)) continue;
+      if (d > max_range || d < 1e-6) continue;
+      const auto kept = keep(o);
+      if (!kept) continue;
       const double lx = c * dx + s * dy, ly = -s * dx + c * dy;  // into the laser frame
       const double bearing = std::atan2(ly, lx), half = std::atan2(0.5 * fine_, d);
       const double first = std::ceil((bearing - half - angle_min) / increment - 0.5);
       const double last = std::floor((bearing + half - angle_min) / increment + 0.5);
-      for (double b = std::max(first, 0.0); b <= last && b < static_cast<double>(beams); b += 1.0) {
-        float& v = out[static_cast<std::size_t>(b)];
-        v = std::min(v, static_cast<float>(d));
-      }
+      for (double b = std::max(first, 0.0); b <= last && b < static_cast<double>(beams); b += 1.0)
+        put(kept, static_cast<std::size_t>(b), static_cast<float>(d));
     }
   }
   static std::int64_t key(double x, double y, double cell) {
