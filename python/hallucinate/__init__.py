@@ -82,7 +82,10 @@ class Hallucinator(_CoreHallucinator):
       overlap (beams, -1: half a window); align_windows; ring (a 360 deg laser); ring_start [rad];
       unseen: 'no_return' | 'too_close'; horizon [m] (0: min(range_max, max_range));
       risk (distributional models: the level a of the fused range r_a, P(obstacle nearer) = a;
-      by default the model's default_risk, the file's chosen level, else 0.5, the median); within_distance [m] (for process_with_belief's probability);
+      by default the model's default_risk, the file's chosen level, else 0.5, the median); far
+      ((D, B) or 'D:B': a beam whose r_risk reaches D metres or beyond fuses r at the level B >= risk;
+      'off': one level everywhere; by default the model's default_far when no risk is given, else
+      off); within_distance [m] (for process_with_belief's probability);
       calibrated_risk (default True: risk, and the probability, read through the file's
       risk_calibration, Model.risk_calibration; False: the belief's own levels).
 

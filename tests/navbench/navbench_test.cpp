@@ -198,15 +198,15 @@ TEST_CASE("a perfect model scores perfectly, the raw laser does not, a phantom m
   for (const Case& c : cases)
     for (const Scan& s : c.scans) truth_of[s.x.data()] = &s.y;
   std::vector<Row> rows;
-  rows.push_back({"raw laser", Row::Kind::laser, nullptr});
+  rows.push_back({"raw laser", Row::Kind::laser, nullptr, {}});
   rows.push_back({"perfect", Row::Kind::model, std::make_unique<FakeModel>([&](const float* x, float* out, int n) {
                     const std::vector<float>& y = *truth_of.at(x);
                     std::copy(y.begin(), y.begin() + n, out);
-                  })});
+                  }), {}});
   // Invents an obstacle 0.6 m ahead on every beam.
   rows.push_back({"phantom", Row::Kind::model, std::make_unique<FakeModel>([](const float* x, float* out, int n) {
                     for (int i = 0; i < n; ++i) out[i] = std::isnan(x[i]) ? x[i] : std::min(x[i], 0.6f);
-                  })});
+                  }), {}});
   Results results;
   REQUIRE(evaluate(rows, cases, results));
   for (std::size_t g = 0; g < geometries; ++g) {

@@ -27,6 +27,25 @@ if(TARGET hallucinate-navbench)
            COMMAND hallucinate-navbench --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors --risk 0.2x)
   set_tests_properties(navbench_risk_not_a_number PROPERTIES
     PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --risk '0.2x' is not a probability in \\[0.001, 0.999\\]\n$")
+  # --far: D:B levels after a distributional model's --weights, never below its risk level; every
+  # pair of the --risk and --far lists is a row.
+  add_test(NAME navbench_far_rows
+           COMMAND hallucinate-navbench --no-default-models --per-family 1 --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors
+                   --name m --risk 0.2,0.3 --far off,3:0.5)
+  set_tests_properties(navbench_far_rows PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\| m a=0\\.2 \\|.*\\| m a=0\\.2 far=3:0\\.5 \\|.*\\| m a=0\\.3 \\|.*\\| m a=0\\.3 far=3:0\\.5 \\|")
+  add_test(NAME navbench_far_on_point_model
+           COMMAND hallucinate-navbench --weights ${PROJECT_SOURCE_DIR}/weights/paper_config0.safetensors --far 3:0.5)
+  set_tests_properties(navbench_far_on_point_model PROPERTIES
+    PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --far needs a distributional head; '[^']*paper_config0.safetensors' is a point model\n$")
+  add_test(NAME navbench_bad_far
+           COMMAND hallucinate-navbench --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors --far 3:0.5,3)
+  set_tests_properties(navbench_bad_far PROPERTIES
+    PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --far '3': D:B expected, beyond D metres \\(> 0\\) the risk level B in \\[0.001, 0.999\\], e.g. 3:0.5; or off\n$")
+  add_test(NAME navbench_far_below_risk
+           COMMAND hallucinate-navbench --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors --risk 0.4 --far 3:0.3)
+  set_tests_properties(navbench_far_below_risk PROPERTIES
+    PASS_REGULAR_EXPRESSION "^hallucinate-navbench: --far 3:0.3 with risk 0.4 for '[^']*default.safetensors': the far level must be at least the risk level\n$")
   # --laser-range: a number of metres the simulated laser can have, nothing after it.
   foreach(_bad 5.6m nan 0.4 31)
     add_test(NAME navbench_bad_laser_range_${_bad} COMMAND hallucinate-navbench --laser-range ${_bad})

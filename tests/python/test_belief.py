@@ -102,6 +102,89 @@ class Belief(unittest.TestCase):
 
 
 
+@needs_build
+class FarRisk(unittest.TestCase):
+    """A second, farther level beyond a distance (far): r_risk where it lies nearer than D, else
+    r at B; the file's default_far unless a risk is given; the CLI's --far gives the same bits."""
+
+    def setUp(self):
+        self.weights = golden(MIXTURE)
+        if not os.path.exists(self.weights):
+            self.skipTest(f"{MIXTURE} not generated")
+        self.model = hallucinate.load(self.weights)
+
+    def one_window(self, **options):  # 126 beams: one window, no blending between windows
+        return hallucinate.Hallucinator.centred(self.model, 126, sanitising="authors_training", fusion="raw", **options)
+
+    def test_near_beams_keep_r_risk_far_ones_take_r_far(self):
+        x = scans(4, 126, 7)
+        near = self.one_window(risk=0.2).process(x)
+        far = self.one_window(risk=0.6).process(x)
+        d = float(np.median(near))
+        both = self.one_window(risk=0.2, far=(d, 0.6))
+        self.assertEqual(both.far, (np.float32(d), np.float32(0.6)))
+        out = both.process(x)
+        expected = np.where(near < d, near, far)
+        self.assertTrue(same_bits(out, expected))
+        self.assertGreater(np.count_nonzero(out != near), x.size // 4)  # the far level moved beams
+        self.assertTrue(same_bits(self.one_window(risk=0.2, far=f"{d!r}:0.6").process(x), out))
+        self.assertIsNone(self.one_window(risk=0.2, far="off").far)
+        self.assertTrue(same_bits(self.one_window(risk=0.2, far="off").process(x), near))
+        self.assertTrue(same_bits(cli_on_array(x, "--weights", self.weights, "--mode", "raw", "--risk", "0.2",
+                                               "--far", f"{d!r}:0.6"), out))
+
+    def test_a_files_default_far_is_used_unless_a_risk_is_given(self):
+        from hallucinate_ref import load_file, save_file
+        tensors, meta = load_file(self.weights)
+        x = scans(2, 541, 8)
+        with tempfile.TemporaryDirectory() as d:
+            chosen = os.path.join(d, "chosen.safetensors")
+            save_file(tensors, chosen, metadata={**meta, "default_risk": "0.2", "default_far": "3:0.5"})
+            model = hallucinate.load(chosen)
+            self.assertEqual(model.default_far, (3.0, 0.5))
+            self.assertIsNone(self.model.default_far)
+            both = cli_on_array(x, "--weights", self.weights, "--risk", "0.2", "--far", "3:0.5")
+            self.assertFalse(same_bits(both, cli_on_array(x, "--weights", self.weights, "--risk", "0.2")))
+            self.assertTrue(same_bits(cli_on_array(x, "--weights", chosen), both))
+            self.assertTrue(same_bits(hallucinate.Hallucinator.centred(model, 541, sanitising="authors_training").process(x),
+                                      both))
+            # An asked risk is one level everywhere; --far off keeps the file's risk alone.
+            self.assertTrue(same_bits(cli_on_array(x, "--weights", chosen, "--risk", "0.2"),
+                                      cli_on_array(x, "--weights", self.weights, "--risk", "0.2")))
+            self.assertTrue(same_bits(cli_on_array(x, "--weights", chosen, "--far", "off"),
+                                      cli_on_array(x, "--weights", self.weights, "--risk", "0.2")))
+            src = os.path.join(d, "in.npy")
+            save_npy(src, x)
+            for bad in ("3", "0:0.5", "3:1.5", "3:0.1", "far"):  # 0.1: below default_risk 0.2
+                with self.subTest(default_far=bad):
+                    broken = os.path.join(d, "broken.safetensors")
+                    save_file(tensors, broken, metadata={**meta, "default_risk": "0.2", "default_far": bad})
+                    status, _, err = run_cli("--weights", broken, src)
+                    self.assertEqual(status, 1, err)
+                    self.assertIn("default_far", err)
+                    self.assertEqual(err.count("\n"), 1, err)
+
+    def test_bad_far_levels_are_one_line_errors(self):
+        with tempfile.TemporaryDirectory() as d:
+            src = os.path.join(d, "in.npy")
+            save_npy(src, scans(1, 541, 9))
+            for flags in (("--far", "3"), ("--far", "-1:0.5"), ("--far", "3:0"), ("--far", "3:x"),
+                          ("--risk", "0.4", "--far", "3:0.3")):
+                with self.subTest(flags=flags):
+                    status, _, err = run_cli("--weights", self.weights, *flags, src)
+                    self.assertNotEqual(status, 0)
+                    self.assertIn("--far", err.splitlines()[0])  # a bad command line: the reason, then the usage
+            status, _, err = run_cli("--weights", golden("authors_add_g2.safetensors"), "--far", "3:0.5", src)
+            self.assertNotEqual(status, 0)
+            self.assertIn("--far needs a distributional head", err)
+        for far in ((3.0, 0.1), (0.0, 0.5), (float("nan"), 0.5), "3", (3.0,), 3.0):
+            with self.subTest(far=far), self.assertRaises((ValueError, TypeError)):
+                self.one_window(risk=0.2, far=far)
+        point = hallucinate.load(golden("authors_add_g2.safetensors"))
+        with self.assertRaisesRegex(ValueError, "distributional head"):
+            hallucinate.Hallucinator.centred(point, 541, far=(3.0, 0.5))
+
+
 CALIBRATED = "head_mixture2_calibrated.safetensors"  # the same weights with metadata risk_calibration
 
 

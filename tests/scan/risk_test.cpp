@@ -139,6 +139,91 @@ TEST_CASE_TEMPLATE("P(obstacle within d) is a probability that grows with d; spr
   CHECK(*std::max_element(before.begin(), before.end()) > 0.5f);
 }
 
+// A second level beyond a distance: each beam is r_risk where that lies nearer than far_from, else
+// r_far_risk, both the network's own quantiles at those levels (one window, so no blending).
+TEST_CASE_TEMPLATE("far_risk: r_risk within far_from metres, r_far_risk where r_risk reaches it", S, LaplaceSpec,
+                   MixtureSpec) {
+  Rig<S> rig;
+  const std::vector<float> in = scan_of(126, 17);
+  using Net = Network<S>;
+  auto ws = std::make_unique<typename Net::Workspace>();
+  std::array<float, 126> near{}, far{};
+  const float a = 0.2f, a_far = 0.6f;
+  rig.net->hallucinate_at_risk(in.data(), a, near.data(), *ws);
+  rig.net->hallucinate_at_risk(in.data(), a_far, far.data(), *ws);
+  std::vector<float> sorted(near.begin(), near.end());
+  std::sort(sorted.begin(), sorted.end());
+  // far_from in the widest gap between the middle beams' r_risk: no beam lies at it, about half on each side.
+  std::size_t split = 40;
+  for (std::size_t i = 40; i < 86; ++i)
+    if (sorted[i + 1] - sorted[i] > sorted[split + 1] - sorted[split]) split = i;
+  const float from = 0.5f * (sorted[split] + sorted[split + 1]);
+  REQUIRE(sorted[split + 1] - sorted[split] > 1e-4f * from);
+  Options o;
+  o.fusion = Fusion::raw;
+  o.risk = a;
+  o.far_risk = a_far;
+  o.far_from = from;
+  REQUIRE(rig.h->configure(window_laser(), o).ok());
+  REQUIRE(rig.h->windows().count == 1);
+  std::vector<float> out(126);
+  rig.h->process(in.data(), out.data(), *rig.ws);
+  int near_beams = 0, moved = 0;
+  for (std::size_t k = 0; k < 126; ++k) {
+    CAPTURE(k);
+    if (near[k] < from) {
+      ++near_beams;
+      CHECK(out[k] == doctest::Approx(near[k]).epsilon(1e-5));
+    } else {
+      CHECK(out[k] == doctest::Approx(far[k]).epsilon(1e-5));
+      moved += far[k] > near[k] * (1.0f + 1e-3f);
+    }
+  }
+  CHECK(near_beams == int(split) + 1);
+  CHECK(moved > 30);  // the far level really is farther on those beams
+  // Without far_risk, the same settings give r_risk everywhere.
+  o.far_risk = o.far_from = 0.0f;
+  REQUIRE(rig.h->configure(window_laser(), o).ok());
+  rig.h->process(in.data(), out.data(), *rig.ws);
+  for (std::size_t k = 0; k < 126; ++k) CHECK(out[k] == doctest::Approx(near[k]).epsilon(1e-5));
+}
+
+TEST_CASE("far_risk settings are checked at set-up: below risk, over 0.999, NaN, no distance, a point head") {
+  Rig<MixtureSpec> rig;
+  struct Bad {
+    float risk, far_risk, far_from;
+    const char* names;
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (const Bad b : {Bad{0.3f, 0.2f, 3.0f, "far_risk"}, Bad{0.2f, 1.0f, 3.0f, "far_risk"},
+                      Bad{0.2f, nan, 3.0f, "far_risk"}, Bad{0.2f, 0.5f, 0.0f, "far_from"},
+                      Bad{0.2f, 0.5f, -1.0f, "far_from"}, Bad{0.2f, 0.5f, inf, "far_from"},
+                      Bad{0.2f, 0.5f, nan, "far_from"}, Bad{0.2f, 0.0f, 3.0f, "far_risk"}}) {
+    CAPTURE(b.risk);
+    CAPTURE(b.far_risk);
+    CAPTURE(b.far_from);
+    Options o;
+    o.risk = b.risk;
+    o.far_risk = b.far_risk;
+    o.far_from = b.far_from;
+    const Status s = rig.h->configure(s300(), o);
+    CHECK_FALSE(s.ok());
+    CHECK(std::string(s.message()).find(b.names) != std::string::npos);
+  }
+  Options ok;
+  ok.risk = ok.far_risk = 0.3f;  // equal levels are allowed: the same range everywhere
+  ok.far_from = 2.0f;
+  CHECK(rig.h->configure(s300(), ok).ok());
+
+  Rig<DefaultSpec> point;
+  Options p;
+  p.far_risk = 0.6f;
+  p.far_from = 3.0f;
+  const Status s = point.h->configure(s300(), p);
+  CHECK_FALSE(s.ok());
+  CHECK(std::string(s.message()).find("distributional head") != std::string::npos);
+}
+
 TEST_CASE("risk settings are checked at set-up: out of range, NaN, or on a point head") {
   Rig<MixtureSpec> rig;
   for (const float a : {0.0f, 1.0f, -0.5f, std::numeric_limits<float>::quiet_NaN(), 0.0005f}) {
@@ -165,6 +250,8 @@ TEST_CASE("process() with a mixture head allocates nothing") {
   Rig<MixtureSpec> rig;
   Options o;
   o.risk = 0.05f;
+  o.far_risk = 0.4f;
+  o.far_from = 3.0f;
   o.within_distance = 1.0f;
   REQUIRE(rig.h->configure(s300(), o).ok());
   const std::vector<float> in = scan_of(541, 13);

@@ -107,3 +107,7 @@ if(NOT HALLUCINATE_TEST_TRAINING_EFFECTS)
   add_test(NAME train_head_training_test_short
            COMMAND train_head_training_test "--test-case-exclude=NLL training*")
 endif()
+
+# tools/train/choose_risk.py (a model's default risk levels from validation scenes) on made-up tables.
+add_test(NAME train_choose_risk_test
+  COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/choose_risk_check.py)

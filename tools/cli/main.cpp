@@ -116,10 +116,19 @@ int main(int argc, char** argv) {
   options.fusion = o.raw ? scan::Fusion::raw : scan::Fusion::conservative;
   options.overlap = o.overlap;
   const bool distribution = model->shape().head != HeadKind::point;
-  if (!distribution && (o.risk || !o.spread.empty() || o.uncalibrated_risk))
-    return fail(std::string(o.risk ? "--risk" : o.uncalibrated_risk ? "--uncalibrated-risk" : "--spread") +
+  if (!distribution && (o.risk || !o.far.empty() || !o.spread.empty() || o.uncalibrated_risk))
+    return fail(std::string(o.risk ? "--risk" : !o.far.empty() ? "--far" : o.uncalibrated_risk ? "--uncalibrated-risk" : "--spread") +
                 " needs a distributional head; '" + weights + "' is a point model (" + describe(model->shape()) + ")");
-  if (distribution) options.risk = o.risk ? static_cast<float>(*o.risk) : model->default_risk();
+  if (distribution) {
+    // The file's levels as a whole, unless asked: --risk alone is one level everywhere.
+    RiskLevels levels = model->default_levels();
+    if (o.risk) levels = RiskLevels{static_cast<float>(*o.risk)};
+    if (!o.far.empty() && !parse_far(o.far, "--far", levels, error)) return fail(error);
+    if (levels.far() && levels.far_risk < levels.risk)
+      return fail("--far " + levels.far_text() + ": the far level must be at least the risk level " +
+                  RiskLevels{levels.risk}.describe() + " (it is the less cautious one)");
+    levels.apply(options);
+  }
   options.calibrated_risk = !o.uncalibrated_risk;
   if (const Status s = model->configure(geometry, options); !s)
     return fail(name + ": " + s.message());
@@ -157,7 +166,8 @@ int main(int argc, char** argv) {
       // The level asked for, and the belief's own level the weights' calibration reads it as.
       const RiskCalibration<float> c = model->risk_calibration();
       char b[160];
-      std::snprintf(b, sizeof b, ", risk %g (belief level %.4g: %s)", double(options.risk),
+      const RiskLevels levels{options.risk, options.far_risk, options.far_from};
+      std::snprintf(b, sizeof b, ", risk %s (belief level %.4g: %s)", levels.describe().c_str(),
                     double(options.calibrated_risk ? c.belief_level(options.risk) : options.risk),
                     c.identity() ? "the file has no risk_calibration"
                     : options.calibrated_risk ? "the file's risk_calibration" : "--uncalibrated-risk");

@@ -9,6 +9,7 @@
 #include <hallucinate/spec.hpp>
 #include <hallucinate/status.hpp>
 
+#include "risk_levels.hpp"
 #include "table1.hpp"
 
 namespace hallucinate::cli {
@@ -49,13 +50,15 @@ class Model {
   // identity for a file without metadata risk_calibration, a point head, or a test's fake.
   virtual RiskCalibration<float> risk_calibration() const { return {}; }
 
-  // A distributional model's risk level when the caller names none: the weights file's metadata
-  // "default_risk" (the level its model card chose on the navigation benchmark), else 0.5, the median.
-  float default_risk() const { return default_risk_; }
-  void set_default_risk(float a) { default_risk_ = a; }
+  // A distributional model's risk levels when the caller names none: the weights file's metadata
+  // "default_risk" (the level its model card chose on the navigation benchmark, else 0.5, the median)
+  // and "default_far" (a farther level beyond a distance, "D:B"; none if absent).
+  const RiskLevels& default_levels() const { return default_levels_; }
+  float default_risk() const { return default_levels_.risk; }
+  void set_default_levels(const RiskLevels& levels) { default_levels_ = levels; }
 
  private:
-  float default_risk_ = 0.5f;
+  RiskLevels default_levels_;
 };
 
 // "126 beams, skip add, gamma 1/2": for messages.

@@ -9,7 +9,7 @@ namespace hallucinate::cli {
 const char* usage() {
   return "usage: hallucinate [--weights FILE] [--format text|carmen|npy] [--output FILE] [--mode fused|raw]\n"
          "                   [--fov DEG] [--resolution DEG] [--max-range M] [--beams N --skip none|add --gamma G]\n"
-         "                   [--svg FILE] [--truth FILE] [--overlap BEAMS] [--risk A] [--uncalibrated-risk]\n"
+         "                   [--svg FILE] [--truth FILE] [--overlap BEAMS] [--risk A] [--far D:B] [--uncalibrated-risk]\n"
          "                   [--spread FILE] [--verbose] [INPUT]\n"
          "Reads laser scans (INPUT or '-' for stdin; default stdin), writes the ranges to the nearest obstacle\n"
          "at any height the robot could hit, in the input's format. See docs/cli.md.\n";
@@ -130,6 +130,11 @@ bool parse_options(int argc, char** argv, Options& o, std::string& error) {
         return false;
       }
       o.risk = a;
+    } else if (arg == "--far") {
+      if (!value(v)) return false;
+      RiskLevels checked;
+      if (!parse_far(v, "--far", checked, error)) return false;
+      o.far = v;
     } else if (arg == "--uncalibrated-risk") {
       o.uncalibrated_risk = true;
     } else if (arg == "--spread") {

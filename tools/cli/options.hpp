@@ -21,6 +21,7 @@ struct Options {
   std::string truth;                  // ground truth in the input's format, for the pictures
   int overlap = -1;                   // beams shared by neighbouring windows; -1: half a window
   std::optional<double> risk;         // distributional heads: fuse r_a (unset: the file's default_risk, else 0.5)
+  std::string far;                    // "D:B": beyond D metres the level B (risk_levels.hpp); "off"; empty: the file's
   bool uncalibrated_risk = false;     // read --risk as the belief's own level, not through the file's risk_calibration
   std::string spread;                 // distributional heads: the per-beam spread [m], in the input's format
   std::string input = "-";

@@ -1,5 +1,6 @@
 // What a weights file asks for: the compiled spec's shape from its metadata (or the user's flags).
 // Apart from the models, so that hallucinate-embed builds without them.
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -30,7 +31,7 @@ bool parse_gamma(const std::string& text, int& num, int& den) {
 }
 
 bool read_model_shape(const io::SafetensorsView& file, const std::string& path, const ShapeFlags& flags,
-                      ModelShape& shape, float& default_risk, std::string& error) {
+                      ModelShape& shape, RiskLevels& default_levels, std::string& error) {
   char value[64];
   std::size_t length = 0;
   auto meta = [&](const char* key) -> std::optional<std::string> {
@@ -109,7 +110,21 @@ bool read_model_shape(const io::SafetensorsView& file, const std::string& path, 
               "'; a distributional head's probability in [0.001, 0.999] expected";
       return false;
     }
-    default_risk = static_cast<float>(a);
+    default_levels.risk = static_cast<float>(a);
+  }
+  if (auto f = meta("default_far")) {
+    const std::string what = "weights '" + path + "': metadata default_far";
+    if (shape.head == HeadKind::point) {
+      error = what + " = '" + *f + "': a far risk level needs a distributional head";
+      return false;
+    }
+    if (!parse_far(*f, what.c_str(), default_levels, error)) return false;
+    if (default_levels.far() && default_levels.far_risk < default_levels.risk) {
+      char risk[32];
+      std::snprintf(risk, sizeof risk, "%g", double(default_levels.risk));
+      error = what + " = '" + *f + "': its level must be at least default_risk " + risk;
+      return false;
+    }
   }
   return true;
 }

@@ -87,8 +87,8 @@ std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& fla
     return nullptr;
   }
   ModelShape shape;
-  float default_risk = 0.5f;
-  if (!read_model_shape(file, path, flags, shape, default_risk, error)) return nullptr;
+  RiskLevels default_levels;
+  if (!read_model_shape(file, path, flags, shape, default_levels, error)) return nullptr;
   std::unique_ptr<Model> model = make_model(shape, error);
   if (!model) {
     error = "weights '" + path + "': " + error;
@@ -98,7 +98,7 @@ std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& fla
     error = "weights '" + path + "' do not fit a network of " + describe(shape) + ": " + s.message();
     return nullptr;
   }
-  model->set_default_risk(default_risk);
+  model->set_default_levels(default_levels);
   return model;
 }
 

@@ -26,10 +26,10 @@ bool parse_gamma(const std::string& text, int& num, int& den);
 // next to the program, else the source tree's weights/default.safetensors.
 std::string default_weights_path(const char* argv0);
 
-// The compiled spec's shape a weights file asks for (its metadata, or the flags), and its default risk;
-// on failure false and a one-line message naming the file.
+// The compiled spec's shape a weights file asks for (its metadata, or the flags), and its default risk
+// levels (metadata default_risk, default_far); on failure false and a one-line message naming the file.
 bool read_model_shape(const io::SafetensorsView& file, const std::string& path, const ShapeFlags& flags,
-                      ModelShape& shape, float& default_risk, std::string& error);
+                      ModelShape& shape, RiskLevels& default_levels, std::string& error);
 
 // Reads, selects and loads; on failure nullptr and a one-line message naming the file.
 std::unique_ptr<Model> load_model(const std::string& path, const ShapeFlags& flags, std::string& error);

@@ -171,8 +171,8 @@ bool write_network_for(std::FILE* f, const std::string& source, const std::strin
     return false;
   }
   cli::ModelShape shape;
-  float risk = 0.5f;
-  if (!cli::read_model_shape(view, source, {}, shape, risk, error)) return false;
+  cli::RiskLevels levels;  // not compiled in: a program sets its own scan::Options
+  if (!cli::read_model_shape(view, source, {}, shape, levels, error)) return false;
   bool ok = false, found = false;
   auto write = [&](auto spec) {
     found = true;

@@ -19,7 +19,7 @@ struct Row {
   std::string name;
   Kind kind = Kind::laser;
   std::unique_ptr<cli::Model> model;
-  float risk = 0.5f;  // a distributional model's risk level a: it fuses r_a (head.hpp)
+  cli::RiskLevels levels;  // a distributional model's risk levels: it fuses r_a (head.hpp), r_far beyond far_from
 };
 
 struct Tally {
@@ -80,7 +80,7 @@ inline Status evaluate(std::vector<Row>& rows, const std::vector<Case>& cases, R
     for (std::size_t r = 0; r < rows.size(); ++r) {
       Row& row = rows[r];
       if (row.kind == Row::Kind::model) {
-        options.risk = row.risk;
+        row.levels.apply(options);
         if (const Status s = row.model->configure(geometry_of(cases.front().scans[g].laser), options); !s) return s;
       }
       results[r][g].reserve(cases.size());

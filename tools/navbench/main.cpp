@@ -29,15 +29,16 @@ using namespace hallucinate::navbench;
 namespace {
 
 const char* usage =
-    "usage: hallucinate-navbench [--weights FILE [--name NAME] [--risk A,B,...]]... [--no-default-models] [--seed N]\n"
-    "                            [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
+    "usage: hallucinate-navbench [--weights FILE [--name NAME] [--risk A,B,...] [--far D:B,...]]... [--no-default-models]\n"
+    "                            [--seed N] [--per-family N] [--markdown FILE] [--scenarios DIR] [--draw DIR]\n"
     "                            [--real-logs DIR] [--csv FILE] [--scenarios-only [--train-styles varied]]\n"
     "                            [--pairs DIR/SPLIT]... [--laser-range METRES]\n"
     "Rows: the raw laser, the ground truth, the shipped model, the point model that shipped before it\n"
     "(weights/point.safetensors) and the paper's configuration (weights/paper_config0.safetensors), then\n"
     "every --weights FILE (named NAME or by the file); a\n"
     "distributional model gives one row per --risk level a (it fuses r_a; default: the file's default_risk,\n"
-    "else the median).\n"
+    "else the median) and --far level (D:B, beyond D metres the level B; off: none; default: the file's\n"
+    "default_far when no --risk is given, else none): every pair of the two lists.\n"
     "--per-family N draws N scenarios of every family and style (default: 40 / 64 seen blocked / free,\n"
     "30 / 50 held out). --markdown FILE also writes the tables there; --scenarios DIR writes the scenarios\n"
     "(scans, robot poses, goals, true footprints) into DIR; --draw DIR draws the first scenario of every\n"
@@ -156,18 +157,21 @@ std::string tables(const std::vector<Row>& rows, const std::vector<Case>& cases,
 // One line per row, geometry and style, for plots (tools/navbench/tradeoff.py): rates as fractions.
 std::string csv(const std::vector<Row>& rows, const std::vector<Case>& cases, const Results& results) {
   std::ostringstream o;
-  o << "row,risk,beams,styles,blocked,collision_rate,reachable,false_block_rate,near_miss,near_phantom,rmsle\n";
+  o << "row,risk,beams,styles,blocked,collision_rate,reachable,false_block_rate,near_miss,near_phantom,rmsle,far_from,far_risk\n";
   auto ratio = [](long long a, long long b) { return b == 0 ? std::string("") : std::to_string(double(a) / double(b)); };
   for (std::size_t r = 0; r < rows.size(); ++r)
     for (std::size_t g = 0; g < geometries; ++g)
       for (bool held_out : {false, true}) {
         const Tally t = sum(results[r][g], cases, held_out, nullptr);
         if (t.scenarios == 0) continue;
-        o << '"' << rows[r].name << "\"," << (rows[r].kind == Row::Kind::model ? std::to_string(rows[r].risk) : "") << ","
+        const bool model = rows[r].kind == Row::Kind::model, far = model && rows[r].levels.far();
+        o << '"' << rows[r].name << "\"," << (model ? std::to_string(rows[r].levels.risk) : "") << ","
           << geometry_beams[g] << "," << (held_out ? "held_out" : "seen") << "," << t.blocked << ","
           << ratio(t.blocked_collisions, t.blocked) << "," << t.reachable << "," << ratio(t.false_blocks, t.reachable) << ","
           << ratio(t.beams.missed, t.beams.hidden) << "," << ratio(t.beams.phantoms, t.beams.right) << ","
-          << (t.beams.beams ? std::to_string(std::sqrt(t.beams.squared_log_error / double(t.beams.beams))) : "") << "\n";
+          << (t.beams.beams ? std::to_string(std::sqrt(t.beams.squared_log_error / double(t.beams.beams))) : "") << ","
+          << (far ? std::to_string(rows[r].levels.far_from) : "") << "," << (far ? std::to_string(rows[r].levels.far_risk) : "")
+          << "\n";
       }
   return o.str();
 }
@@ -197,7 +201,7 @@ std::string real_log_table(std::vector<Row>& rows, const std::string& dir) {
       if (r.kind != Row::Kind::model) continue;
       PullTally t;
       std::string error;
-      if (!pull_in(*r.model, path, t, error, r.risk)) throw std::runtime_error(error);
+      if (!pull_in(*r.model, path, t, error, r.levels)) throw std::runtime_error(error);
       o << "| " << log.name << " | " << r.name << " | " << t.scans << " |";
       for (std::size_t b = 0; b + 1 < pull_band_edges.size(); ++b) {
         o << " ";
@@ -228,7 +232,7 @@ void draw(const std::string& dir, std::vector<Row>& rows, const std::vector<Case
     if (model) {
       scan::Options options;
       options.sanitising = scan::Sanitising::authors_training();
-      options.risk = model->risk;
+      model->levels.apply(options);
       if (const Status s = model->model->configure(geometry_of(cases.front().scans[g].laser), options); !s)
         throw std::runtime_error(s.message());
     }
@@ -273,7 +277,7 @@ std::string pairs_table(std::vector<Row>& rows, const std::vector<std::string>& 
       if (row.kind == Row::Kind::model) {
         scan::Options options;
         options.sanitising = scan::Sanitising::authors_training();
-        options.risk = row.risk;
+        row.levels.apply(options);
         if (const Status s = row.model->configure(geometry_of(laser), options); !s) throw std::runtime_error(s.message());
       }
       BeamTally t;
@@ -347,6 +351,7 @@ int run(int argc, char** argv) {
   struct Weights {
     std::string name, file;
     std::vector<float> risks;  // empty: the model's default (the median for a distributional head)
+    std::vector<std::string> fars;  // "D:B" or "off"; empty: the file's default_far unless risks are given
   };
   std::vector<Weights> models;
   bool defaults = true;
@@ -376,7 +381,7 @@ int run(int argc, char** argv) {
       return 0;
     } else if (a == "--weights") {
       const std::string f = value("a weights file");
-      models.push_back({f.substr(f.find_last_of('/') + 1), f, {}});
+      models.push_back({f.substr(f.find_last_of('/') + 1), f, {}, {}});
     } else if (a == "--name") {
       if (models.empty() || i + 1 >= argc) throw std::runtime_error("--name NAME follows the --weights FILE it names");
       models.back().name = value("a name");
@@ -391,6 +396,19 @@ int run(int argc, char** argv) {
         if (!(r >= 0.001 && r <= 0.999))
           throw std::runtime_error("--risk '" + one + "' is not a probability in [0.001, 0.999]");
         models.back().risks.push_back(static_cast<float>(r));
+        at = comma + 1;
+      }
+    } else if (a == "--far") {
+      if (models.empty() || i + 1 >= argc) throw std::runtime_error("--far D:B[,...] follows the --weights FILE it applies to");
+      const std::string list = value("far levels");
+      std::size_t at = 0;
+      while (at <= list.size()) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        const std::string one = list.substr(at, comma - at);
+        cli::RiskLevels checked;
+        std::string error;
+        if (!cli::parse_far(one, "--far", checked, error)) throw std::runtime_error(error);
+        models.back().fars.push_back(one);
         at = comma + 1;
       }
     } else if (a == "--no-default-models") {
@@ -431,27 +449,38 @@ int run(int argc, char** argv) {
   if (train_styles != sim::Styles::seen && !scenarios_only)
     throw std::runtime_error("--train-styles is for training scenes: it needs --scenarios-only");
   std::vector<Row> rows;
-  rows.push_back({"raw laser", Row::Kind::laser, nullptr});
-  rows.push_back({"ground truth", Row::Kind::truth, nullptr});
+  rows.push_back({"raw laser", Row::Kind::laser, nullptr, {}});
+  rows.push_back({"ground truth", Row::Kind::truth, nullptr, {}});
   std::vector<Weights> all = models;
   if (defaults) {
-    all.insert(all.begin(), {"paper's configuration", HALLUCINATE_PAPER_WEIGHTS, {}});
-    all.insert(all.begin(), {"point model", HALLUCINATE_POINT_WEIGHTS, {}});
-    all.insert(all.begin(), {"shipped model", cli::default_weights_path(argv[0]), {}});
+    all.insert(all.begin(), {"paper's configuration", HALLUCINATE_PAPER_WEIGHTS, {}, {}});
+    all.insert(all.begin(), {"point model", HALLUCINATE_POINT_WEIGHTS, {}, {}});
+    all.insert(all.begin(), {"shipped model", cli::default_weights_path(argv[0]), {}, {}});
   }
   for (const Weights& w : all) {
-    const std::vector<float> risks = w.risks.empty() ? std::vector<float>{-1.0f} : w.risks;  // -1: the file's default
-    for (float risk : risks) {
-      std::string error;
-      auto model = cli::load_model(w.file, {}, error);
-      if (!model) throw std::runtime_error(error);
-      if (risk < 0.0f) risk = model->shape().head == HeadKind::point ? 0.5f : model->default_risk();
-      if (!w.risks.empty() && model->shape().head == HeadKind::point)
-        throw std::runtime_error("--risk needs a distributional head; '" + w.file + "' is a point model");
-      char suffix[32];
-      std::snprintf(suffix, sizeof suffix, " a=%g", double(risk));
-      rows.push_back({w.risks.empty() ? w.name : w.name + suffix, Row::Kind::model, std::move(model), risk});
-    }
+    // -1 and "": the file's default; the rows are every pair of the two lists.
+    const std::vector<float> risks = w.risks.empty() ? std::vector<float>{-1.0f} : w.risks;
+    const std::vector<std::string> fars = w.fars.empty() ? std::vector<std::string>{""} : w.fars;
+    for (float risk : risks)
+      for (const std::string& far : fars) {
+        std::string error;
+        auto model = cli::load_model(w.file, {}, error);
+        if (!model) throw std::runtime_error(error);
+        if ((!w.risks.empty() || !w.fars.empty()) && model->shape().head == HeadKind::point)
+          throw std::runtime_error(std::string(w.risks.empty() ? "--far" : "--risk") +
+                                   " needs a distributional head; '" + w.file + "' is a point model");
+        // The file's levels as a whole unless asked: --risk alone is one level everywhere.
+        cli::RiskLevels levels = model->default_levels();
+        if (risk >= 0.0f) levels = cli::RiskLevels{risk};
+        if (!far.empty() && !cli::parse_far(far, "--far", levels, error)) throw std::runtime_error(error);
+        if (levels.far() && levels.far_risk < levels.risk)
+          throw std::runtime_error("--far " + far + " with risk " + cli::RiskLevels{levels.risk}.describe() + " for '" +
+                                   w.file + "': the far level must be at least the risk level");
+        std::string name = w.name;
+        if (!w.risks.empty() || !w.fars.empty()) name += " a=" + cli::RiskLevels{levels.risk}.describe();
+        if (!w.fars.empty() && levels.far()) name += " far=" + levels.far_text();
+        rows.push_back({name, Row::Kind::model, std::move(model), levels});
+      }
   }
 
   if (!pair_sets.empty()) {

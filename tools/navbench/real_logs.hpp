@@ -72,7 +72,8 @@ inline bool read_log(const std::string& path, std::string& text, std::string& er
 
 // Every FLASER scan of one log through the model's front end (the log's own geometry and "no return"
 // codes), tallying laser - output for the beams the laser read validly.
-inline bool pull_in(cli::Model& model, const std::string& path, PullTally& t, std::string& error, float risk = 0.5f) {
+inline bool pull_in(cli::Model& model, const std::string& path, PullTally& t, std::string& error,
+                    const cli::RiskLevels& levels = {}) {
   const formats::CarmenLog* known = formats::find_carmen_log(path);
   if (!known) {
     error = "'" + path + "' is not one of the known CARMEN logs (aces, csail, freiburg-101, orebro)";
@@ -83,7 +84,7 @@ inline bool pull_in(cli::Model& model, const std::string& path, PullTally& t, st
   formats::CarmenReader<361> reader(text);
   scan::Options options;
   options.sanitising = formats::carmen_sanitising(*known);
-  options.risk = risk;
+  levels.apply(options);
   int configured = -1;
   std::vector<float> out;
   while (reader.next()) {

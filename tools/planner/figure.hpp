@@ -84,7 +84,7 @@ inline bool make_figure(const std::string& scene_name, cli::Model& model, std::u
   g.range_max = static_cast<float>(fig.laser.max_range);
   scan::Options options;
   options.sanitising = scan::Sanitising::authors_training();  // the simulator writes the authors' NaN / inf
-  if (model.shape().head != HeadKind::point) options.risk = model.default_risk();  // the level its card chose
+  if (model.shape().head != HeadKind::point) model.default_levels().apply(options);  // the levels its card chose
   if (const Status s = model.configure(g, options); !s) {
     error = s.message();
     return false;

@@ -72,9 +72,10 @@ class Instances {
   const Weights& weights() const { return *weights_; }
   const std::shared_ptr<const Weights>& shared_weights() const { return weights_; }
   const std::optional<Setup>& setup() const { return setup_; }
-  // The first instance's default risk level: for a Model, what cli::load_model read from the file's
+  // The first instance's default risk levels: for a Model, what cli::load_model read from the file's
   // metadata. Every instance the pool makes is given it; nothing writes it after that, so reading it
   // while another thread uses that instance is no race.
+  const cli::RiskLevels& default_levels() const { return first_->default_levels(); }
   float default_risk() const { return first_->default_risk(); }
   // The weights' risk calibration (risk_calibration.hpp), read-only after loading as above.
   RiskCalibration<float> risk_calibration() const { return first_->risk_calibration(); }
@@ -86,7 +87,7 @@ class Instances {
     if (!m) throw std::runtime_error("hallucinate: " + error);
     if (Status s = m->load(weights_->bytes.data(), weights_->bytes.size()); !s)
       throw std::runtime_error(std::string("hallucinate: reloading the weights failed: ") + s.message());
-    m->set_default_risk(default_risk());
+    m->set_default_levels(default_levels());
     if (setup_) {
       if (Status s = setup_->configure(*m); !s)
         throw std::runtime_error(std::string("hallucinate: configuring a second instance failed: ") + s.message());

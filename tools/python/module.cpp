@@ -73,6 +73,7 @@ class Model {
   int beams() const { return weights().shape.beams; }
   // The weights file's default risk level, as the loaded cli::Model says (cli::load_model reads it).
   float default_risk() const { return pool_->default_risk(); }
+  const cli::RiskLevels& default_levels() const { return pool_->default_levels(); }
   // The file's risk calibration knots, (asked, belief level) pairs: [] for the identity.
   py::list risk_calibration() const {
     const RiskCalibration<float> c = pool_->risk_calibration();
@@ -273,7 +274,7 @@ class Hallucinator {
                const std::string& sanitising, py::object no_return_at, float sentinel_tolerance, const std::string& nan,
                const std::string& below_range_min, const std::string& fusion, const std::string& invalid_beams,
                int overlap, bool align_windows, py::object ring, double ring_start, const std::string& unseen,
-               float horizon, py::object risk_or_none, float within_distance, bool calibrated_risk)
+               float horizon, py::object risk_or_none, py::object far_or_none, float within_distance, bool calibrated_risk)
       : model_(model) {
     Setup setup;
     setup.several = !lasers.is_none();
@@ -318,12 +319,30 @@ class Hallucinator {
     o.ring_start = ring_start;
     o.unseen = choose<Reading>("unseen", unseen, {{"no_return", Reading::no_return}, {"too_close", Reading::too_close}});
     o.horizon = horizon;
-    const float risk = risk_or_none.is_none() ? model.default_risk() : number(risk_or_none);
-    o.risk = risk;
+    // The file's levels as a whole unless asked: risk alone is one level everywhere.
+    cli::RiskLevels levels = model.default_levels();
+    if (!risk_or_none.is_none()) levels = cli::RiskLevels{number(risk_or_none)};
+    if (!far_or_none.is_none()) {
+      std::string text, error;
+      if (py::isinstance<py::str>(far_or_none)) {
+        text = far_or_none.cast<std::string>();
+      } else if (py::isinstance<py::sequence>(far_or_none) && py::len(far_or_none) == 2) {
+        const py::sequence pair = py::reinterpret_borrow<py::sequence>(far_or_none);
+        char b[64];
+        std::snprintf(b, sizeof b, "%.9g:%.9g", double(number(pair[0])), double(number(pair[1])));
+        text = b;
+      } else {
+        throw py::type_error("far: expected 'D:B', (D, B) (beyond D metres the risk level B) or 'off', got " +
+                             type_name(far_or_none));
+      }
+      if (!cli::parse_far(text, "far", levels, error)) throw py::value_error(error);
+    }
+    levels.apply(o);
     o.within_distance = within_distance;
     o.calibrated_risk = calibrated_risk;
-    if (model.weights().shape.head == HeadKind::point && (risk != 0.5f || within_distance != 0.0f || !calibrated_risk))
-      throw py::value_error("risk, within_distance and calibrated_risk need a distributional head; this model has a point head (" +
+    if (model.weights().shape.head == HeadKind::point &&
+        (levels.risk != 0.5f || levels.far() || within_distance != 0.0f || !calibrated_risk))
+      throw py::value_error("risk, far, within_distance and calibrated_risk need a distributional head; this model has a point head (" +
                             cli::describe(model.weights().shape) + ")");
 
     std::string error;
@@ -331,7 +350,7 @@ class Hallucinator {
     if (!m) throw py::value_error(error);
     if (Status s = m->load(model.weights().bytes.data(), model.weights().bytes.size()); !s)
       throw std::runtime_error(std::string("hallucinate: reloading the weights failed: ") + s.message());
-    m->set_default_risk(model.default_risk());
+    m->set_default_levels(model.default_levels());
     if (Status s = setup.configure(*m); !s) throw py::value_error(s.message());
     pool_ = std::make_shared<Instances>(model.pool()->shared_weights(), std::move(m), setup);
   }
@@ -527,6 +546,12 @@ PYBIND11_MODULE(_core, m) {
                              "'point' (one range per beam), 'laplace' or 'laplace_mixture' (a belief per beam)")
       .def_property_readonly("components", [](const Model& x) { return x.weights().shape.components; },
                              "the belief's Laplace components per beam (1 for point and laplace)")
+      .def_property_readonly("default_far", [](const Model& m) -> py::object {
+        const hallucinate::cli::RiskLevels& l = m.default_levels();
+        if (!l.far()) return py::none();
+        return py::make_tuple(l.far_from, l.far_risk); },
+        "(D, B) of the file's metadata default_far: beyond D metres a Hallucinator given no risk\n"
+        "fuses r at the level B; None when the file has none")
       .def_property_readonly("default_risk", &Model::default_risk,
                              "the risk level a Hallucinator uses when given none: the file's metadata\n"
                              "default_risk (chosen on the navigation benchmark), else 0.5 (the median)")
@@ -564,7 +589,7 @@ PYBIND11_MODULE(_core, m) {
                            "Raises ValueError for a geometry or option it cannot serve.")
       .def(py::init<const Model&, py::object, py::object, py::object, py::object, py::object, py::object, py::object,
                     const std::string&, py::object, float, const std::string&, const std::string&, const std::string&,
-                    const std::string&, int, bool, py::object, double, const std::string&, float, py::object, float, bool>(),
+                    const std::string&, int, bool, py::object, double, const std::string&, float, py::object, py::object, float, bool>(),
            py::arg("model"), py::kw_only(), py::arg("angle_min") = py::none(), py::arg("angle_increment") = py::none(),
            py::arg("count") = py::none(), py::arg("range_min") = py::none(), py::arg("range_max") = py::none(),
            py::arg("angle_max") = py::none(), py::arg("lasers") = py::none(),
@@ -573,7 +598,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("fusion") = "conservative", py::arg("invalid_beams") = "keep_input", py::arg("overlap") = -1,
            py::arg("align_windows") = true, py::arg("ring") = py::none(), py::arg("ring_start") = -M_PI,
            py::arg("unseen") = "no_return", py::arg("horizon") = 0.0f, py::arg("risk") = py::none(),
-           py::arg("within_distance") = 0.0f, py::arg("calibrated_risk") = true)
+           py::arg("far") = py::none(), py::arg("within_distance") = 0.0f, py::arg("calibrated_risk") = true)
       .def_property_readonly("count", &Hallucinator::count, "beams per scan, in and out (of the first laser)")
       .def_property_readonly("model", &Hallucinator::model)
       .def_property_readonly("angle_min", [](const Hallucinator& h) { return h.geometry().angle_min; })
@@ -585,6 +610,11 @@ PYBIND11_MODULE(_core, m) {
         return h.options().fusion == hallucinate::scan::Fusion::raw ? "raw" : "conservative"; })
       .def_property_readonly("nan", [](const Hallucinator& h) { return reading_name(h.options().sanitising.nan); })
       .def_property_readonly("risk", [](const Hallucinator& h) { return h.options().risk; })
+      .def_property_readonly("far", [](const Hallucinator& h) -> py::object {
+        const auto& o = h.options();
+        if (o.far_risk <= 0.0f) return py::none();
+        return py::make_tuple(o.far_from, o.far_risk); },
+        "(D, B): beyond D metres the fused range is r at the level B; None: risk everywhere")
       .def_property_readonly("calibrated_risk", [](const Hallucinator& h) { return h.options().calibrated_risk; },
                              "whether risk is read through the file's risk_calibration (and P(within) given through it)")
       .def_property_readonly("ring", [](const Hallucinator& h) { return h.options().ring; },

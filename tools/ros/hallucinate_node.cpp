@@ -8,7 +8,10 @@
 // shared by neighbouring windows, -1: half a window), ~risk (distributional models: the level a of the
 // fused range r_a, P(obstacle nearer than r_a) = a; default: the weights file's default_risk, else
 // 0.5, the median; read through the file's risk_calibration, risk_calibration.hpp, unless
-// ~calibrated_risk is false), ~beams / ~skip / ~gamma (for a weights file without metadata).
+// ~calibrated_risk is false), ~far_from and ~far_risk (together: a beam whose r_risk reaches far_from
+// metres fuses r at far_risk >= risk; ~far_risk 0: off; default: the file's default_far, unless ~risk
+// is given), ~beams / ~skip / ~gamma (for a weights file without metadata).
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -82,6 +85,14 @@ int main(int argc, char** argv) {
   private_nh.param("overlap", overlap, -1);
   private_nh.param("beams", beams, 0);
   const bool risk_given = private_nh.getParam("risk", risk);
+  // Two numbers, not the CLI's "D:B" text: YAML reads 3:0.5 as a base-60 number.
+  double far_from = 0, far_risk = 0;
+  const bool far_given = private_nh.hasParam("far_from") || private_nh.hasParam("far_risk");
+  if (far_given && (!private_nh.getParam("far_risk", far_risk) ||
+                    (far_risk != 0.0 && !private_nh.getParam("far_from", far_from)))) {
+    ROS_FATAL("hallucinate: ~far_risk (a level; 0: off) and ~far_from (metres) go together, as numbers");
+    return 2;
+  }
   private_nh.param<std::string>("skip", skip, "");
   private_nh.param<std::string>("gamma", gamma, "");
   if (mode != "fused" && mode != "raw") {
@@ -101,24 +112,43 @@ int main(int argc, char** argv) {
   hallucinate::scan::Options options;  // REP 117: NaN invalid, +inf no return, -inf too close
   options.fusion = mode == "raw" ? hallucinate::scan::Fusion::raw : hallucinate::scan::Fusion::conservative;
   options.overlap = overlap;
-  if (risk_given && model->shape().head == hallucinate::HeadKind::point) {
-    ROS_FATAL("hallucinate: ~risk needs a distributional model; %s is a point model (%s)", weights.c_str(),
-              hallucinate::cli::describe(model->shape()).c_str());
+  if ((risk_given || far_given) && model->shape().head == hallucinate::HeadKind::point) {
+    ROS_FATAL("hallucinate: ~%s needs a distributional model; %s is a point model (%s)", risk_given ? "risk" : "far_risk",
+              weights.c_str(), hallucinate::cli::describe(model->shape()).c_str());
     return 2;
   }
   if (risk_given && !(risk >= 0.001 && risk <= 0.999)) {
     ROS_FATAL("hallucinate: ~risk %g: a probability in [0.001, 0.999] (0.5: the median)", risk);
     return 2;
   }
-  options.risk = risk_given ? static_cast<float>(risk) : model->default_risk();
+  // The file's levels as a whole unless asked: ~risk alone is one level everywhere.
+  hallucinate::cli::RiskLevels levels = model->default_levels();
+  if (risk_given) levels = hallucinate::cli::RiskLevels{static_cast<float>(risk)};
+  if (far_given && far_risk == 0.0) {
+    levels.far_risk = levels.far_from = 0.0f;
+  } else if (far_given) {
+    if (!(far_from > 0.0) || !std::isfinite(far_from) || !(far_risk >= 0.001 && far_risk <= 0.999)) {
+      ROS_FATAL("hallucinate: ~far_from %g, ~far_risk %g: metres > 0 and a level in [0.001, 0.999] (~far_risk 0: off)",
+                far_from, far_risk);
+      return 2;
+    }
+    levels.far_from = static_cast<float>(far_from);
+    levels.far_risk = static_cast<float>(far_risk);
+  }
+  if (levels.far() && levels.far_risk < levels.risk) {
+    ROS_FATAL("hallucinate: ~far_risk %g: the far level must be at least the risk level %g", double(levels.far_risk),
+              double(levels.risk));
+    return 2;
+  }
+  levels.apply(options);
   options.calibrated_risk = calibrated_risk;
   if (model->shape().head == hallucinate::HeadKind::point) {
     ROS_INFO("hallucinate: %s, %s mode, weights %s", hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(),
              weights.c_str());
   } else {
     const auto c = model->risk_calibration();
-    ROS_INFO("hallucinate: %s, %s mode, risk %g (belief level %.4g), weights %s",
-             hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(), double(options.risk),
+    ROS_INFO("hallucinate: %s, %s mode, risk %s (belief level %.4g), weights %s",
+             hallucinate::cli::describe(model->shape()).c_str(), mode.c_str(), levels.describe().c_str(),
              double(calibrated_risk ? c.belief_level(options.risk) : options.risk), weights.c_str());
   }
   Node node(nh, private_nh, std::move(model), options);

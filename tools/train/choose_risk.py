@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""Chooses a distributional model's default risk level a and writes it into the weights file's
-metadata (default_risk, checksum re-sealed), from a navigation benchmark run on VALIDATION scenes:
-`hallucinate-navbench --seed S (not the benchmark's 2026) --weights W --name NAME --risk A,B,... --csv F`.
-The level kept is the one with the smallest collision rate plus false-block rate, averaged over both
-scan geometries, on the seen styles only (the held-out styles stay unseen until the benchmark).
+"""Chooses a distributional model's default risk levels and writes them into the weights file's
+metadata (default_risk, and default_far when a far level wins; checksum re-sealed), from a navigation
+benchmark run on VALIDATION scenes: `hallucinate-navbench --seed S (not the benchmark's 2026)
+--weights W --name NAME --risk A,B,... [--far D:B,...] --csv F`. The levels kept are the row with the
+smallest collision rate plus false-block rate, averaged over both scan geometries, on the seen
+styles only (the held-out styles stay unseen until the benchmark).
 
     /usr/bin/python3 tools/train/choose_risk.py --csv VAL.csv --name NAME --weights W [--out W2]
 """
@@ -27,21 +28,36 @@ def main():
     a = p.parse_args()
     score = defaultdict(list)
     for r in csv.DictReader(open(a.csv)):
-        if r["styles"] != "seen" or re.sub(r" a=[0-9.e-]+$", "", r["row"]) != a.name or not r["risk"]:
+        if r["styles"] != "seen" or re.sub(r" a=.*$", "", r["row"]) != a.name or not r["risk"]:
             continue
-        score[float(r["risk"])].append(float(r["collision_rate"]) + float(r["false_block_rate"] or 0))
+        far = (float(r["far_from"]), float(r["far_risk"])) if r.get("far_risk") else None
+        score[(float(r["risk"]), far)].append(float(r["collision_rate"]) + float(r["false_block_rate"] or 0))
     if not score:
         sys.exit(f"choose_risk.py: no seen-style rows named '{a.name} a=...' in {a.csv}")
-    for risk in sorted(score):
-        print(f"a {risk:g}: collisions + false blocks {sum(score[risk]) / len(score[risk]):.4f} "
-              f"(mean over {len(score[risk])} geometries)")
-    best = min(score, key=lambda k: (sum(score[k]) / len(score[k]), k))
+
+    def name(key):
+        risk, far = key
+        return f"a {risk:g}" + (f", {far[1]:g} beyond {far[0]:g} m" if far else "")
+
+    def mean(key):
+        return sum(score[key]) / len(score[key])
+
+    # Ties go to the single level, then the more cautious (lower) levels.
+    order = lambda k: (mean(k), k[1] is not None, k[0], k[1] or (0, 0))  # noqa: E731
+    for key in sorted(score, key=lambda k: (k[0], k[1] or (0, 0))):
+        print(f"{name(key)}: collisions + false blocks {mean(key):.4f} (mean over {len(score[key])} geometries)")
+    best = min(score, key=order)
     tensors, meta = load_file(a.weights)
-    meta["default_risk"] = f"{best:g}"
+    meta["default_risk"] = f"{best[0]:g}"
+    if best[1]:
+        meta["default_far"] = f"{best[1][0]:g}:{best[1][1]:g}"
+    else:
+        meta.pop("default_far", None)
     meta["default_risk_chosen_on"] = f"{os.path.basename(a.csv)}: seen styles, min collisions + false blocks"
     meta.pop("risk_levels_from", None)  # hallucinate-train --init's mark: these levels are no longer only the base's
     save_file(tensors, a.out or a.weights, metadata=meta)
-    print(f"default_risk {best:g} -> {a.out or a.weights}")
+    print(f"default_risk {best[0]:g}" + (f", default_far {meta['default_far']}" if best[1] else "") +
+          f" -> {a.out or a.weights}")
 
 
 if __name__ == "__main__":

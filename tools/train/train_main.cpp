@@ -143,7 +143,7 @@ void init_from_file(const Settings& st, train::Parameters<S>& p) {
 // that. Fine-tuning moves the belief, so they are where to start, not a fit: the file says whence
 // they came, and fit_risk_calibration.py / choose_risk.py fit them again. A --resume takes them
 // from the checkpoint, which carries this run's metadata.
-const char* const risk_level_keys[] = {"default_risk", "default_risk_chosen_on", "risk_calibration",
+const char* const risk_level_keys[] = {"default_risk", "default_far", "default_risk_chosen_on", "risk_calibration",
                                        "risk_calibration_fitted_on", "risk_levels_from"};
 
 void inherit_risk_levels(const Settings& st, train::Metadata& meta) {

@@ -41,6 +41,12 @@ struct Options {
   // Distributional heads (head.hpp) only; a point head takes the defaults.
   float risk = 0.5f;            // a: the range fused is r_a, P(true range < r_a) = a (0.5 the median,
                                 // 0.05 conservative: the obstacle is nearer only 5 % of the time)
+  // A second, farther level beyond a distance: a beam whose r_risk reaches far_from metres or beyond
+  // fuses r_far_risk instead (far_risk >= risk, so only ranges at or beyond far_from move, and away
+  // from the robot). A missed obstacle costs most near the robot, a phantom far out costs a plan.
+  // far_risk 0: off, one level everywhere.
+  float far_risk = 0.0f;
+  float far_from = 0.0f;         // [m]
   float within_distance = 0.0f;  // [m] Workspace::probability_within() is P(obstacle nearer); 0: off
   // Read risk, and give probability_within, through the weights' risk calibration
   // (risk_calibration.hpp; the identity when the file has none). false: the belief's own levels.
@@ -122,7 +128,7 @@ class Hallucinator {
     std::array<int, MaxLasers + 1> offset_{};
     struct BeliefBuffers {
       typename Net::Belief belief{};
-      typename Net::Scan window_spread{}, window_within{};
+      typename Net::Scan window_spread{}, window_within{}, far_range{};
       std::array<scalar, MaxBeams> grid_spread{}, grid_within{}, spread{}, within{};
     };
     std::conditional_t<distribution, BeliefBuffers, Unused> belief_{};
@@ -295,15 +301,26 @@ class Hallucinator {
       if (!(o.risk >= 0.001f && o.risk <= 0.999f))
         return Status::error(StatusCode::bad_argument, "risk %g: must be in [0.001, 0.999] (0.5: the median)",
                              double(o.risk));
+      if (o.far_risk != 0.0f || o.far_from != 0.0f) {
+        if (!(o.far_risk >= o.risk && o.far_risk <= 0.999f))
+          return Status::error(StatusCode::bad_argument,
+                               "far_risk %g: must be in [risk, 0.999] = [%g, 0.999] (0: off, one level everywhere)",
+                               double(o.far_risk), double(o.risk));
+        if (!(o.far_from > 0.0f) || !std::isfinite(o.far_from))
+          return Status::error(StatusCode::bad_argument, "far_from %g m: must be finite and > 0 with far_risk %g",
+                               double(o.far_from), double(o.far_risk));
+      }
       if (!(o.within_distance >= 0.0f) || !std::isfinite(o.within_distance))
         return Status::error(StatusCode::bad_argument, "within_distance %g m: must be finite and >= 0 (0: off)",
                              double(o.within_distance));
     } else {
-      if (o.risk != 0.5f || o.within_distance != 0.0f || !o.calibrated_risk)
+      if (o.risk != 0.5f || o.far_risk != 0.0f || o.far_from != 0.0f || o.within_distance != 0.0f ||
+          !o.calibrated_risk)
         return Status::error(StatusCode::bad_argument,
-                             "risk %g, within_distance %g%s: a point head gives one range per beam; a risk level "
-                             "needs a distributional head (LaplaceHead, LaplaceMixtureHead)",
-                             double(o.risk), double(o.within_distance), o.calibrated_risk ? "" : ", calibrated_risk false");
+                             "risk %g, far_risk %g, within_distance %g%s: a point head gives one range per beam; a "
+                             "risk level needs a distributional head (LaplaceHead, LaplaceMixtureHead)",
+                             double(o.risk), double(o.far_risk), double(o.within_distance),
+                             o.calibrated_risk ? "" : ", calibrated_risk false");
     }
     int total = 0;
     for (int l = 0; l < count; ++l) {
@@ -394,6 +411,11 @@ class Hallucinator {
     const RiskCalibration<scalar>& c = net_->risk_calibration();
     const scalar a = scalar(options_.risk);
     quantile(b.belief, options_.calibrated_risk ? c.belief_level(a) : a, range);
+    if (options_.far_risk > 0.0f) {
+      const scalar far = scalar(options_.far_risk), from = scalar(options_.far_from) / net_->max_range();
+      quantile(b.belief, options_.calibrated_risk ? c.belief_level(far) : far, b.far_range.data());
+      for (int i = 0; i < Net::beams; ++i) range[i] = range[i] < from ? range[i] : b.far_range[at(i)];
+    }
     spread(b.belief, spread_out);
     probability_within(b.belief, scalar(options_.within_distance) / net_->max_range(), within);
     if (options_.calibrated_risk && options_.within_distance > 0.0f) c.asked_levels(within, std::size_t(Net::beams));
