@@ -46,13 +46,15 @@ if [ "$status" -ne 0 ]; then
   echo "50-ros: FAILED ($status); node log:"; cat "$work/node.log"; echo "roscore log:"; tail -20 "$work/roscore.log"
   exit 1
 fi
-# A far risk level without its distance, and one below the risk level: the node refuses to start, in
-# one line, before it subscribes.
-for params in "_far_risk:=0.5" "_risk:=0.4 _far_risk:=0.3 _far_from:=3"; do
-  # shellcheck disable=SC2086
-  bad=0; timeout 30 "$node" __name:=hallucinate_bad _weights:="$weights" $params > "$work/bad.log" 2>&1 || bad=$?
-  if [ "$bad" -ne 2 ] || ! grep -q "far_risk" "$work/bad.log"; then
-    echo "50-ros: FAILED: the node with $params exited $bad:"; cat "$work/bad.log"; exit 1
-  fi
-done
+# A far risk level without its distance, and one below the risk level: a distributional model's node
+# refuses to start, with one line, before it subscribes.
+if [ "$weights" = "$root/weights/default.safetensors" ]; then
+  for params in "_far_risk:=0.5" "_risk:=0.4 _far_risk:=0.3 _far_from:=3"; do
+    # shellcheck disable=SC2086
+    bad=0; timeout 30 "$node" __name:=hallucinate_bad _weights:="$weights" $params > "$work/bad.log" 2>&1 || bad=$?
+    if [ "$bad" -ne 2 ] || [ "$(grep -c . "$work/bad.log")" -ne 1 ] || ! grep -q "hallucinate: ~far_risk" "$work/bad.log"; then
+      echo "50-ros: FAILED: the node with $params exited $bad:"; cat "$work/bad.log"; exit 1
+    fi
+  done
+fi
 echo "50-ros: passed"

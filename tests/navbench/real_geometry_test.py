@@ -82,6 +82,15 @@ class RealGeometry(unittest.TestCase):
             p = run()
             self.assertEqual(p.returncode, 0, p.stderr)
             self.assertNotIn("--risk", open(log).read())
+            # --far crosses with --risk: one run and one row per pair, each with its --far.
+            os.remove(log)
+            p = run("--risk", "0.2", "--far", "off,3:0.5")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            rows = [line.split("|")[3].strip() for line in p.stdout.splitlines() if line.startswith("| 1 |")]
+            self.assertEqual(rows, ["raw laser", "m a=0.2 far=off", "m a=0.2 far=3:0.5"])
+            calls = open(log).read().splitlines()
+            self.assertEqual([c.split("--far ")[1].split()[0] for c in calls], ["off", "3:0.5", "off", "3:0.5"])
+            self.assertTrue(all("--risk 0.2" in c for c in calls))
             # A model the CLI refuses (here: any --weights named 'point'): its one line, no traceback.
             with open(cli, "a") as f:
                 f.write("if 'point' in ' '.join(a): sys.exit('hallucinate: --risk needs a distributional head')\n")

@@ -148,7 +148,10 @@ class FarRisk(unittest.TestCase):
             self.assertTrue(same_bits(cli_on_array(x, "--weights", chosen), both))
             self.assertTrue(same_bits(hallucinate.Hallucinator.centred(model, 541, sanitising="authors_training").process(x),
                                       both))
-            # An asked risk is one level everywhere; --far off keeps the file's risk alone.
+            # An asked risk is one level everywhere (Python too); --far off keeps the file's risk alone.
+            asked = hallucinate.Hallucinator.centred(model, 541, sanitising="authors_training", risk=0.2)
+            self.assertIsNone(asked.far)
+            self.assertTrue(same_bits(asked.process(x), cli_on_array(x, "--weights", self.weights, "--risk", "0.2")))
             self.assertTrue(same_bits(cli_on_array(x, "--weights", chosen, "--risk", "0.2"),
                                       cli_on_array(x, "--weights", self.weights, "--risk", "0.2")))
             self.assertTrue(same_bits(cli_on_array(x, "--weights", chosen, "--far", "off"),
@@ -177,12 +180,13 @@ class FarRisk(unittest.TestCase):
             status, _, err = run_cli("--weights", golden("authors_add_g2.safetensors"), "--far", "3:0.5", src)
             self.assertNotEqual(status, 0)
             self.assertIn("--far needs a distributional head", err)
-        for far in ((3.0, 0.1), (0.0, 0.5), (float("nan"), 0.5), "3", (3.0,), 3.0):
+        for far in ((3.0, 0.1), (0.0, 0.5), (float("nan"), 0.5), "3", (3.0,), 3.0, ("3", "0.5"), (True, 0.5)):
             with self.subTest(far=far), self.assertRaises((ValueError, TypeError)):
                 self.one_window(risk=0.2, far=far)
         point = hallucinate.load(golden("authors_add_g2.safetensors"))
-        with self.assertRaisesRegex(ValueError, "distributional head"):
-            hallucinate.Hallucinator.centred(point, 541, far=(3.0, 0.5))
+        for far in ((3.0, 0.5), "off"):  # as the CLI: a point model takes no far level, not even off
+            with self.subTest(far=far), self.assertRaisesRegex(ValueError, "distributional head"):
+                hallucinate.Hallucinator.centred(point, 541, far=far)
 
 
 CALIBRATED = "head_mixture2_calibrated.safetensors"  # the same weights with metadata risk_calibration

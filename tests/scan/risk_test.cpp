@@ -188,17 +188,55 @@ TEST_CASE_TEMPLATE("far_risk: r_risk within far_from metres, r_far_risk where r_
   for (std::size_t k = 0; k < 126; ++k) CHECK(out[k] == doctest::Approx(near[k]).epsilon(1e-5));
 }
 
+// Over many windows (an S300) the choice is made after blending: every beam whose blended r_risk lies
+// nearer than far_from is exactly the one-level output, every other one the far level's.
+TEST_CASE_TEMPLATE("far_risk over blended windows: beams nearer than far_from are r_risk's, the rest r_far's", S,
+                   LaplaceSpec, MixtureSpec) {
+  Rig<S> rig;
+  const std::vector<float> in = scan_of(541, 23);
+  auto run = [&](float a, float a_far, float from) {
+    Options o;
+    o.fusion = Fusion::raw;
+    o.risk = a;
+    o.far_risk = a_far;
+    o.far_from = from;
+    REQUIRE(rig.h->configure(s300(), o).ok());
+    REQUIRE(rig.h->windows().count > 1);
+    std::vector<float> out(541);
+    rig.h->process(in.data(), out.data(), *rig.ws);
+    return out;
+  };
+  const std::vector<float> near = run(0.2f, 0.0f, 0.0f), far = run(0.6f, 0.0f, 0.0f);
+  std::vector<float> sorted = near;
+  std::sort(sorted.begin(), sorted.end());
+  const float from = 0.5f * (sorted[270] + sorted[271]);
+  const std::vector<float> both = run(0.2f, 0.6f, from);
+  int near_beams = 0, moved = 0;
+  for (std::size_t k = 0; k < 541; ++k) {
+    CAPTURE(k);
+    if (near[k] < from) {
+      ++near_beams;
+      CHECK(both[k] == near[k]);
+    } else {
+      CHECK(both[k] == far[k]);
+      moved += far[k] > near[k];
+    }
+  }
+  CHECK(near_beams >= 200);
+  CHECK(moved > 100);
+}
+
 TEST_CASE("far_risk settings are checked at set-up: below risk, over 0.999, NaN, no distance, a point head") {
   Rig<MixtureSpec> rig;
   struct Bad {
     float risk, far_risk, far_from;
-    const char* names;
+    const char* starts;  // the message's first word: which rule fired
   };
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   for (const Bad b : {Bad{0.3f, 0.2f, 3.0f, "far_risk"}, Bad{0.2f, 1.0f, 3.0f, "far_risk"},
                       Bad{0.2f, nan, 3.0f, "far_risk"}, Bad{0.2f, 0.5f, 0.0f, "far_from"},
                       Bad{0.2f, 0.5f, -1.0f, "far_from"}, Bad{0.2f, 0.5f, inf, "far_from"},
-                      Bad{0.2f, 0.5f, nan, "far_from"}, Bad{0.2f, 0.0f, 3.0f, "far_risk"}}) {
+                      Bad{0.2f, 0.5f, nan, "far_from"}, Bad{0.2f, 0.0f, 3.0f, "far_from 3 m given without"}}) {
     CAPTURE(b.risk);
     CAPTURE(b.far_risk);
     CAPTURE(b.far_from);
@@ -208,7 +246,7 @@ TEST_CASE("far_risk settings are checked at set-up: below risk, over 0.999, NaN,
     o.far_from = b.far_from;
     const Status s = rig.h->configure(s300(), o);
     CHECK_FALSE(s.ok());
-    CHECK(std::string(s.message()).find(b.names) != std::string::npos);
+    CHECK(std::string(s.message()).rfind(b.starts, 0) == 0);
   }
   Options ok;
   ok.risk = ok.far_risk = 0.3f;  // equal levels are allowed: the same range everywhere
@@ -221,6 +259,7 @@ TEST_CASE("far_risk settings are checked at set-up: below risk, over 0.999, NaN,
   p.far_from = 3.0f;
   const Status s = point.h->configure(s300(), p);
   CHECK_FALSE(s.ok());
+  CHECK(std::string(s.message()).rfind("risk 0.5, far_risk 0.6", 0) == 0);
   CHECK(std::string(s.message()).find("distributional head") != std::string::npos);
 }
 

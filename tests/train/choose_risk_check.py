@@ -81,6 +81,26 @@ with tempfile.TemporaryDirectory() as d:
         check(meta.get("default_risk") == "0.3" and "default_far" not in meta,
               f"single level: default_risk {meta.get('default_risk')!r}, default_far {meta.get('default_far')!r}")
 
+    # A tie between two distances: the far level from farther out (fewer beams take it) wins.
+    ties = os.path.join(d, "ties.csv")
+    table(ties, rows_for("m", 0.2, (2.0, 0.5), 0.25, 0.375) + rows_for("m", 0.2, (4.0, 0.5), 0.375, 0.25)
+          + rows_for("m", 0.2, None, 0.5, 0.5))
+    p = run("--csv", ties, "--name", "m", "--weights", weights, "--out", out)
+    check(p.returncode == 0, f"choose_risk.py failed: {p.stderr!r}")
+    if p.returncode == 0:
+        _, meta = load_file(out)
+        check(meta.get("default_far") == "4:0.5", f"a tie of distances: default_far {meta.get('default_far')!r}, 4:0.5 expected")
+
+    # An older table without the far columns with a newer one appended: refused, not misread.
+    mixed = os.path.join(d, "mixed.csv")
+    with open(mixed, "w") as f:
+        f.write(",".join(FIELDS[:-2]) + "\n")
+        f.write('"m a=0.2",0.2,126,seen,80,0.1,50,0.1,0.5,0.1,0.02\n')
+        f.write('"m a=0.2 far=3:0.5",0.2,126,seen,80,0.1,50,0.05,0.5,0.1,0.02,3.0,0.5\n')
+    p = run("--csv", mixed, "--name", "m", "--weights", weights, "--out", out)
+    check(p.returncode != 0 and p.stderr.count("\n") == 1 and "more fields" in p.stderr,
+          f"a table with more fields than its header: exit {p.returncode}, {p.stderr!r}")
+
     p = run("--csv", val, "--name", "absent", "--weights", weights, "--out", out)
     check(p.returncode != 0 and p.stderr.count("\n") == 1 and "absent" in p.stderr,
           f"a table without the model's rows: exit {p.returncode}, {p.stderr!r}")

@@ -5,7 +5,8 @@ Base RMSLE 0.050, reference 0.040: a copy at 0.045 closes 50 % of the gap, one a
 reference at 0.0496 (0.8 % better than the base) leaves 'no gap'. Over risk levels the base's near
 phantom 0.030 lies halfway between a copy's 0.040 (near miss 0.50) and 0.020 (near miss 0.70): its near
 miss there is 0.600; a copy whose phantom never falls to 0.030 gets '-'. A missing base row, a missing
-curve split and a table that is not a --pairs table are refused with one line.
+curve split and a table that is not a --pairs table are refused with one line. Rows with a far
+level (' a=0.1 far=3:0.5') make a curve of their own.
 """
 import os
 import subprocess
@@ -49,7 +50,8 @@ with tempfile.TemporaryDirectory() as d:
                   (split, "ref", 0.040, 0.4, 0.050), (split, "close", 0.0496, 0.6, 0.030)])
     table(curve, [(split, "base a=0.1", 0.05, 0.4, 0.040), (split, "base a=0.2", 0.05, 0.6, 0.030),
                   (split, "half a=0.1", 0.05, 0.50, 0.040), (split, "half a=0.3", 0.05, 0.70, 0.020),
-                  (split, "timid a=0.1", 0.05, 0.9, 0.010), (split, "timid a=0.2", 0.05, 0.95, 0.005)])
+                  (split, "timid a=0.1", 0.05, 0.9, 0.010), (split, "timid a=0.2", 0.05, 0.95, 0.005),
+                  (split, "half a=0.1 far=3:0.5", 0.05, 0.30, 0.040), (split, "half a=0.3 far=3:0.5", 0.05, 0.50, 0.020)])
     p = run(study, "--base", "base", "--reference", "ref", "--reference", "close", "--curve", curve)
     check(p.returncode == 0, f"exit {p.returncode}: {p.stderr.strip()}")
     out = p.stdout
@@ -61,6 +63,8 @@ with tempfile.TemporaryDirectory() as d:
     check(cells(out, "test_building", "raw laser") is None, "the raw laser has no gap row")
     check(cells(out, "test_building", "half (at 0.030)") == ["0.600"], f"half at the base's phantom: {cells(out, 'test_building', 'half (at 0.030)')}")
     check(cells(out, "test_building", "base (at 0.030)") == ["0.600"], f"base at its own phantom: {cells(out, 'test_building', 'base (at 0.030)')}")
+    far = cells(out, "test_building", "half far=3:0.5 (at 0.030)")  # its own curve, beside the one-level one
+    check(far == ["0.400"], f"half with a far level: {far}")
     check(cells(out, "test_building", "timid (at 0.030)") == ["-"], f"timid: {cells(out, 'test_building', 'timid (at 0.030)')}")
 
     def refused(p, needle, what):

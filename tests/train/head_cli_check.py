@@ -214,11 +214,14 @@ def main():
     #    at the level the base was chosen at, not at the median; a --resume keeps them too (read from
     #    the checkpoint, which every epoch writes). A model started from a point model has none, even
     #    from a point file that carries such keys.
-    shipped = os.path.join(HERE, "..", "..", "weights", "default.safetensors")
-    base_tensors, base = load_file(shipped)
+    base_tensors, base = load_file(os.path.join(HERE, "..", "..", "weights", "default.safetensors"))
     for key in ("default_risk", "risk_calibration"):
         check(key in base, f"the shipped file lacks {key}: this check needs it")
-    kept_keys = ("default_risk", "default_risk_chosen_on", "risk_calibration", "risk_calibration_fitted_on")
+    # The shipped file with a far level (whether or not it has one), so that default_far is kept too.
+    shipped = out("shipped_far.safetensors")
+    base = dict({k: v for k, v in base.items() if k != "crc32"}, default_far="2.5:0.6")
+    save_file(base_tensors, shipped, base)
+    kept_keys = ("default_risk", "default_far", "default_risk_chosen_on", "risk_calibration", "risk_calibration_fitted_on")
     tuned = out("tuned.safetensors")
     p = run([a.train, "--data", data, "--epochs", "1", "--init", shipped, "--out", tuned])
     check("kept" in p.stdout and "risk levels" in p.stdout, f"fine-tuning does not say it kept the risk levels: {p.stdout!r}")
@@ -237,7 +240,7 @@ def main():
     point_tensors, point_meta = load_file(out("point.safetensors"))
     point_meta = {k: v for k, v in point_meta.items() if k != "crc32"}
     save_file(point_tensors, out("point_risky.safetensors"),
-              dict(point_meta, default_risk="0.3", risk_calibration="0.5:0.4", risk_levels_from="x"))
+              dict(point_meta, default_risk="0.3", default_far="3:0.5", risk_calibration="0.5:0.4", risk_levels_from="x"))
     run([a.train, "--data", data, "--quiet", "--epochs", "1", "--head", "mixture2", "--init", out("point_risky.safetensors"),
          "--out", out("from_risky_point.safetensors")])
     if os.path.exists(out("from_risky_point.safetensors")):

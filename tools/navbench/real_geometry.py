@@ -20,11 +20,13 @@ default fusion), and scored on the counted beams: RMSLE on scaled ranges, near m
 as the navigation benchmark defines them.
 
     /usr/bin/python3 tools/navbench/real_geometry.py --cli build/tools/cli/hallucinate \
-        [--weights NAME=FILE ...] [--risk A,B,...] [--real-3d ../shared/data/real-3d] [--poses 200]
+        [--weights NAME=FILE ...] [--risk A,B,...] [--far D:B,...] [--real-3d ../shared/data/real-3d]
+        [--poses 200]
 
 --risk A,B,...: every model at each risk level a (`hallucinate --risk A`, through the file's risk
-calibration), one row each; without it, at the file's default level. A point model takes no --risk:
-the CLI's refusal is printed as one line.
+calibration), one row each; without it, at the file's default level. --far D:B,...: the same with
+each far level (`hallucinate --far D:B`: beyond D metres the level B; off: none), every pair with
+--risk. A point model takes neither: the CLI's refusal is printed as one line.
 """
 import argparse
 import os
@@ -158,6 +160,8 @@ def main():
     ap.add_argument("--poses", type=int, default=200)
     ap.add_argument("--seed", type=int, default=2026)
     ap.add_argument("--risk", default="", help="A,B,...: each model at these risk levels (default: its own)")
+    ap.add_argument("--far", default="", help="D:B,...: each model with these far levels (hallucinate --far; "
+                                              "off: none); with --risk, every pair")
     a = ap.parse_args()
     try:
         levels = [float(v) for v in a.risk.split(",")] if a.risk else []
@@ -165,6 +169,7 @@ def main():
         ap.error(f"--risk: not a list of numbers: {a.risk}")
     if not all(0 < v < 1 for v in levels):
         ap.error(f"--risk: every level must lie in (0, 1): {a.risk}")
+    fars = [v for v in a.far.split(",")] if a.far else []  # the CLI checks each: its line if bad
     files = [os.path.join(a.real_3d, f"pcl_room_scan{k}_leveled_xyz.npy") for k in (1, 2)]
     if not all(os.path.exists(f) for f in files):
         print(f"real_geometry: no real 3D scans in {a.real_3d}; skipped")
@@ -180,15 +185,17 @@ def main():
             np.save(xin, x)
             rows = [("raw laser", x)]
             for name, w in models:
-                for level in levels or [None]:
+                for level, far in [(lv, fr) for lv in levels or [None] for fr in fars or [None]]:
                     out = os.path.join(tmp, "out.npy")
                     cmd = [a.cli, "--mode", "fused", xin, "-o", out] + (["--weights", w] if w else [])
                     cmd += ["--risk", f"{level:g}"] if level is not None else []
+                    cmd += ["--far", far] if far is not None else []
                     p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
                     if p.returncode != 0:  # e.g. --risk on a point model: the CLI's own line
                         lines = p.stderr.strip().splitlines()
                         sys.exit(f"real_geometry: {name}: {lines[-1] if lines else f'exit {p.returncode}'}")
-                    rows.append((name if level is None else f"{name} a={level:g}", np.load(out)))
+                    label = name + (f" a={level:g}" if level is not None else "") + (f" far={far}" if far else "")
+                    rows.append((label, np.load(out)))
             for name, o in rows:
                 r, miss, ph, nh, nr = score(x, y, o, m)
                 print(f"| {k} | {int(m.sum())} of {m.size} | {name} | {r:.4f} | {miss:.2f} ({nh}) | {ph:.2f} ({nr}) |")

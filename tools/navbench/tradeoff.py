@@ -20,9 +20,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def family_of(name):
-    """'mixture a=0.05' -> 'mixture': the rows one model gives at its risk levels."""
-    return re.sub(r" a=[0-9.e-]+$", "", name)
+def family_of(name, row=None):
+    """'mixture a=0.05' -> 'mixture', 'mixture a=0.05 far=3:0.5' -> 'mixture far=3:0.5': the rows one
+    model gives at its risk levels (with one far level). A row whose CSV says it has a far level its
+    name does not (a file's default_far) is its own family, not a point of the one-level curve."""
+    family = re.sub(r" a=[0-9.e-]+( |$)", r"\1", name)
+    if row is not None and row.get("far_risk") and " far=" not in family:
+        family += f" ({float(row['far_risk']):g} beyond {float(row['far_from']):g} m)"
+    return family
 
 
 def collisions_at(points, fb):
@@ -42,7 +47,7 @@ def budget_table(path, budgets):
     for r in csv.DictReader(open(path)):
         if r["row"] == "row" or not r["collision_rate"]:
             continue
-        key = (family_of(r["row"]), int(r["beams"]), r["styles"])
+        key = (family_of(r["row"], r), int(r["beams"]), r["styles"])
         curves[key].append((100 * float(r["false_block_rate"] or 0), 100 * float(r["collision_rate"])))
     names = list(dict.fromkeys(k[0] for k in curves))
     head = [f"{g} beams {s.replace('_', '-')}, FB {b:g} %" for g in (126, 541) for s in ("seen", "held_out") for b in budgets]
@@ -78,7 +83,7 @@ def main():
         curves = defaultdict(list)
         for r in rows:
             if int(r["beams"]) == beams:
-                curves[family_of(r["row"])].append(r)
+                curves[family_of(r["row"], r)].append(r)
         for name, pts in curves.items():
             pts.sort(key=lambda r: float(r["risk"] or 0.5))
             x = [100 * float(r["false_block_rate"] or 0) for r in pts]

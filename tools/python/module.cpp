@@ -323,25 +323,29 @@ class Hallucinator {
     cli::RiskLevels levels = model.default_levels();
     if (!risk_or_none.is_none()) levels = cli::RiskLevels{number(risk_or_none)};
     if (!far_or_none.is_none()) {
-      std::string text, error;
       if (py::isinstance<py::str>(far_or_none)) {
-        text = far_or_none.cast<std::string>();
+        std::string error;
+        if (!cli::parse_far(far_or_none.cast<std::string>(), "far", levels, error)) throw py::value_error(error);
       } else if (py::isinstance<py::sequence>(far_or_none) && py::len(far_or_none) == 2) {
         const py::sequence pair = py::reinterpret_borrow<py::sequence>(far_or_none);
-        char b[64];
-        std::snprintf(b, sizeof b, "%.9g:%.9g", double(number(pair[0])), double(number(pair[1])));
-        text = b;
+        if (PyBool_Check(pair[0].ptr()) || PyBool_Check(pair[1].ptr()))
+          throw py::type_error("far: (D, B) expected as numbers, got a bool");
+        const double d = real(pair[0], "far[0], metres"), b = real(pair[1], "far[1], a risk level");
+        if (!(d > 0.0) || !std::isfinite(d) || !(b >= 0.001 && b <= 0.999))
+          throw py::value_error("far " + std::string(py::repr(far_or_none)) +
+                                ": (D, B) expected, beyond D metres (> 0) the risk level B in [0.001, 0.999]");
+        levels.far_from = static_cast<float>(d);
+        levels.far_risk = static_cast<float>(b);
       } else {
-        throw py::type_error("far: expected 'D:B', (D, B) (beyond D metres the risk level B) or 'off', got " +
+        throw py::type_error("far: expected (D, B), 'D:B' (beyond D metres the risk level B) or 'off', got " +
                              type_name(far_or_none));
       }
-      if (!cli::parse_far(text, "far", levels, error)) throw py::value_error(error);
     }
     levels.apply(o);
     o.within_distance = within_distance;
     o.calibrated_risk = calibrated_risk;
     if (model.weights().shape.head == HeadKind::point &&
-        (levels.risk != 0.5f || levels.far() || within_distance != 0.0f || !calibrated_risk))
+        (levels.risk != 0.5f || !far_or_none.is_none() || within_distance != 0.0f || !calibrated_risk))
       throw py::value_error("risk, far, within_distance and calibrated_risk need a distributional head; this model has a point head (" +
                             cli::describe(model.weights().shape) + ")");
 

@@ -28,6 +28,9 @@ def main():
     a = p.parse_args()
     score = defaultdict(list)
     for r in csv.DictReader(open(a.csv)):
+        if None in r:  # more fields than the header: e.g. a newer table appended to an older one
+            sys.exit(f"choose_risk.py: {a.csv}: a row has more fields than the header ({r['row']}); "
+                     "give one hallucinate-navbench --csv table")
         if r["styles"] != "seen" or re.sub(r" a=.*$", "", r["row"]) != a.name or not r["risk"]:
             continue
         far = (float(r["far_from"]), float(r["far_risk"])) if r.get("far_risk") else None
@@ -42,8 +45,9 @@ def main():
     def mean(key):
         return sum(score[key]) / len(score[key])
 
-    # Ties go to the single level, then the more cautious (lower) levels.
-    order = lambda k: (mean(k), k[1] is not None, k[0], k[1] or (0, 0))  # noqa: E731
+    # Ties go to the single level, then the more cautious: the lower risk, the far level from farther
+    # out (fewer beams take it), the lower far level.
+    order = lambda k: (mean(k), k[1] is not None, k[0], -(k[1] or (0, 0))[0], (k[1] or (0, 0))[1])  # noqa: E731
     for key in sorted(score, key=lambda k: (k[0], k[1] or (0, 0))):
         print(f"{name(key)}: collisions + false blocks {mean(key):.4f} (mean over {len(score[key])} geometries)")
     best = min(score, key=order)

@@ -11,6 +11,7 @@ do not reach it): the miss/phantom trade-off compared at one phantom rate, whate
                          [--curve CURVE.md]"""
 import argparse
 import collections
+import re
 import sys
 
 
@@ -79,9 +80,10 @@ def main():
         phantom = by_name[a.base][2]
         models = collections.OrderedDict()
         for label in curve[split]:
-            if " a=" in label:
-                name, level = label.rsplit(" a=", 1)
-                models.setdefault(name, []).append((float(level),) + curve[split][label][1:])
+            m = re.fullmatch(r"(.*) a=([0-9.e-]+)( far=\S+)?", label)  # one curve per model and far level
+            if m:
+                name = m.group(1) + (m.group(3) or "")
+                models.setdefault(name, []).append((float(m.group(2)),) + curve[split][label][1:])
         for name, points in models.items():
             m = miss_at_phantom(sorted(points), phantom)
             print(f"| {split.rsplit('/', 1)[-1]} | {name} (at {phantom:.3f}) | {'-' if m is None else f'{m:.3f}'} |")

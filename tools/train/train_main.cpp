@@ -137,7 +137,7 @@ void init_from_file(const Settings& st, train::Parameters<S>& p) {
   if (!s) throw Failure(st.init + ": " + s.message());
 }
 
-// A fine-tuned copy keeps its base's risk levels: the default_risk its card chose and the risk
+// A fine-tuned copy keeps its base's risk levels: the default_risk (and default_far) its card chose and the risk
 // calibration (asked level -> the belief's own). Without them it would run at the belief's median
 // instead of the level the base was chosen at, and a comparison with the base would mostly measure
 // that. Fine-tuning moves the belief, so they are where to start, not a fit: the file says whence
@@ -156,12 +156,13 @@ void inherit_risk_levels(const Settings& st, train::Metadata& meta) {
     const std::string v = meta_or(f->view, key, "");
     if (!v.empty()) meta[key] = v;
   }
-  if (!st.resume && (meta.count("default_risk") || meta.count("risk_calibration"))) {
+  if (!st.resume && (meta.count("default_risk") || meta.count("default_far") || meta.count("risk_calibration"))) {
     if (!meta.count("risk_levels_from")) meta["risk_levels_from"] = st.init;
     if (!st.quiet)
-      std::printf("kept %s's risk levels (default_risk %s, %s): fit them again on this data with "
+      std::printf("kept %s's risk levels (default_risk %s, default_far %s, %s): fit them again on this data with "
                   "tools/train/fit_risk_calibration.py and choose_risk.py\n",
                   st.init.c_str(), meta.count("default_risk") ? meta["default_risk"].c_str() : "none",
+                  meta.count("default_far") ? meta["default_far"].c_str() : "none",
                   meta.count("risk_calibration") ? "a risk calibration" : "no risk calibration");
   }
 }

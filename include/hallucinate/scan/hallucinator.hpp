@@ -41,10 +41,11 @@ struct Options {
   // Distributional heads (head.hpp) only; a point head takes the defaults.
   float risk = 0.5f;            // a: the range fused is r_a, P(true range < r_a) = a (0.5 the median,
                                 // 0.05 conservative: the obstacle is nearer only 5 % of the time)
-  // A second, farther level beyond a distance: a beam whose r_risk reaches far_from metres or beyond
-  // fuses r_far_risk instead (far_risk >= risk, so only ranges at or beyond far_from move, and away
-  // from the robot). A missed obstacle costs most near the robot, a phantom far out costs a plan.
-  // far_risk 0: off, one level everywhere.
+  // A second, farther level beyond a distance: a beam whose r_risk (windows blended) reaches
+  // far_from metres or beyond fuses r_far_risk instead (far_risk >= risk, so only ranges at or beyond
+  // far_from move, and away from the robot). A missed obstacle costs most near the robot, a phantom
+  // far out costs a plan. far_risk 0: off, one level everywhere; far_from at or beyond the model's
+  // max range never moves a beam.
   float far_risk = 0.0f;
   float far_from = 0.0f;         // [m]
   float within_distance = 0.0f;  // [m] Workspace::probability_within() is P(obstacle nearer); 0: off
@@ -128,8 +129,8 @@ class Hallucinator {
     std::array<int, MaxLasers + 1> offset_{};
     struct BeliefBuffers {
       typename Net::Belief belief{};
-      typename Net::Scan window_spread{}, window_within{}, far_range{};
-      std::array<scalar, MaxBeams> grid_spread{}, grid_within{}, spread{}, within{};
+      typename Net::Scan window_spread{}, window_within{}, window_far{};
+      std::array<scalar, MaxBeams> grid_spread{}, grid_within{}, grid_far{}, spread{}, within{};
     };
     std::conditional_t<distribution, BeliefBuffers, Unused> belief_{};
   };
@@ -241,9 +242,9 @@ class Hallucinator {
     fill_grid(ws);
     if constexpr (ring_network) {
       if constexpr (distribution) {
-        infer_belief(cores, ws.grid_in_.data(), ws.grid_out_.data(), ws.belief_.grid_spread.data(),
-                     ws.belief_.grid_within.data(), ws);
-        for (int j = 0; j < Net::beams; ++j) ws.belief_.grid_spread[at(j)] *= s;
+        infer_belief(cores, ws.grid_in_.data(), ws.grid_out_.data(), ws.belief_.grid_far.data(),
+                     ws.belief_.grid_spread.data(), ws.belief_.grid_within.data(), ws);
+        for (int j = 0; j < Net::beams; ++j) ws.belief_.grid_spread[at(j)] *= s, ws.belief_.grid_far[at(j)] *= s;
       } else {
         infer(cores, ws.grid_in_.data(), ws.grid_out_.data(), ws);
       }
@@ -251,6 +252,7 @@ class Hallucinator {
     } else {
       run_windows(s, ws, cores);
     }
+    if constexpr (distribution) choose_far_level(ws);
     fuse_all(ranges, out, s, ws, report);
     return report;
   }
@@ -302,6 +304,9 @@ class Hallucinator {
         return Status::error(StatusCode::bad_argument, "risk %g: must be in [0.001, 0.999] (0.5: the median)",
                              double(o.risk));
       if (o.far_risk != 0.0f || o.far_from != 0.0f) {
+        if (o.far_risk == 0.0f)
+          return Status::error(StatusCode::bad_argument, "far_from %g m given without far_risk: set both, or neither",
+                               double(o.far_from));
         if (!(o.far_risk >= o.risk && o.far_risk <= 0.999f))
           return Status::error(StatusCode::bad_argument,
                                "far_risk %g: must be in [risk, 0.999] = [%g, 0.999] (0: off, one level everywhere)",
@@ -400,9 +405,11 @@ class Hallucinator {
     }
   }
 
-  // A distributional head's r_a, spread and P(within) on one scaled input of Net::beams beams (scaled out).
+  // A distributional head's r_a, r at far_risk (when set), spread and P(within) on one scaled input of
+  // Net::beams beams (scaled out).
   template <class Cores>
-  void infer_belief(Cores&, const scalar* in, scalar* range, scalar* spread_out, scalar* within, Workspace& ws) const noexcept {
+  void infer_belief(Cores&, const scalar* in, scalar* range, scalar* far_range, scalar* spread_out, scalar* within,
+                    Workspace& ws) const noexcept {
     static_assert(Cores::parts == 1,
                   "hallucinate: a distributional head runs on one core for now (SecondCore splits point heads)");
     auto& b = ws.belief_;
@@ -412,9 +419,8 @@ class Hallucinator {
     const scalar a = scalar(options_.risk);
     quantile(b.belief, options_.calibrated_risk ? c.belief_level(a) : a, range);
     if (options_.far_risk > 0.0f) {
-      const scalar far = scalar(options_.far_risk), from = scalar(options_.far_from) / net_->max_range();
-      quantile(b.belief, options_.calibrated_risk ? c.belief_level(far) : far, b.far_range.data());
-      for (int i = 0; i < Net::beams; ++i) range[i] = range[i] < from ? range[i] : b.far_range[at(i)];
+      const scalar far = scalar(options_.far_risk);
+      quantile(b.belief, options_.calibrated_risk ? c.belief_level(far) : far, far_range);
     }
     spread(b.belief, spread_out);
     probability_within(b.belief, scalar(options_.within_distance) / net_->max_range(), within);
@@ -426,19 +432,22 @@ class Hallucinator {
     constexpr int n = Net::beams;
     for (int j = 0; j < grid_.beams; ++j) ws.grid_out_[at(j)] = scalar(0);
     if constexpr (distribution) {
-      for (int j = 0; j < grid_.beams; ++j) ws.belief_.grid_spread[at(j)] = ws.belief_.grid_within[at(j)] = scalar(0);
+      for (int j = 0; j < grid_.beams; ++j)
+        ws.belief_.grid_spread[at(j)] = ws.belief_.grid_within[at(j)] = ws.belief_.grid_far[at(j)] = scalar(0);
     }
     for (int w = 0; w < windows_.count; ++w) {
       for (int t = 0; t < n; ++t) ws.window_in_[at(t)] = ws.grid_in_[at(windows_.beam(w, t))];
       if constexpr (distribution) {
         auto& b = ws.belief_;
-        infer_belief(cores, ws.window_in_.data(), ws.window_out_.data(), b.window_spread.data(),
+        infer_belief(cores, ws.window_in_.data(), ws.window_out_.data(), b.window_far.data(), b.window_spread.data(),
                      b.window_within.data(), ws);
         for (int t = 0; t < n; ++t) {
           const int j = windows_.beam(w, t);
           b.grid_spread[at(j)] += windows_.weight[at(t)] * b.window_spread[at(t)];
           b.grid_within[at(j)] += windows_.weight[at(t)] * b.window_within[at(t)];
         }
+        if (options_.far_risk > 0.0f)
+          for (int t = 0; t < n; ++t) b.grid_far[at(windows_.beam(w, t))] += windows_.weight[at(t)] * b.window_far[at(t)];
       } else {
         infer(cores, ws.window_in_.data(), ws.window_out_.data(), ws);
       }
@@ -448,8 +457,20 @@ class Hallucinator {
     if constexpr (distribution) {
       for (int j = 0; j < grid_.beams; ++j) {
         ws.belief_.grid_spread[at(j)] *= windows_.inverse_weight_sum[at(j)] * s;
+        ws.belief_.grid_far[at(j)] *= windows_.inverse_weight_sum[at(j)] * s;
         ws.belief_.grid_within[at(j)] *= windows_.inverse_weight_sum[at(j)];
       }
+    }
+  }
+
+  // The far level, once the windows are blended: a grid beam whose r_risk reaches far_from takes r at
+  // far_risk. Chosen on the blended ranges, so that every beam nearer than far_from is r_risk itself.
+  void choose_far_level(Workspace& ws) const noexcept {
+    if (!(options_.far_risk > 0.0f)) return;
+    const scalar from = scalar(options_.far_from);
+    for (int j = 0; j < grid_.beams; ++j) {
+      const scalar near = ws.grid_out_[at(j)];
+      ws.grid_out_[at(j)] = near < from ? near : ws.belief_.grid_far[at(j)];
     }
   }
 
