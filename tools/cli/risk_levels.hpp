@@ -1,7 +1,8 @@
 // A distributional model's risk levels as the programs around the core take them: the level a of the
 // fused range r_a, and optionally a second, farther level beyond a distance (scan::Options' risk,
 // far_risk, far_from). One text form for the far level everywhere (CLI --far, hallucinate-navbench
-// --far, the ROS node's ~far, metadata default_far): "D:B", beyond D metres the level B; "off".
+// --far, real_geometry.py --far, metadata default_far): "D:B", beyond D metres the level B; "off". The
+// ROS node takes the two numbers (~far_from, ~far_risk): YAML would read 3:0.5 as a base-60 number.
 #pragma once
 
 #include <cmath>

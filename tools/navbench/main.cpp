@@ -56,6 +56,18 @@ const char* usage =
     "30 m): beyond R no return, as a 5.6 m or 10 m laser reports an open door or a far wall; the truth\n"
     "and the planner's verdicts on it are unchanged.\n";
 
+// "a,b,,c" -> {"a", "b", "", "c"}: every item, empty ones too (each caller refuses those).
+std::vector<std::string> comma_list(const std::string& list) {
+  std::vector<std::string> items;
+  std::size_t at = 0;
+  while (at <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    items.push_back(list.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return items;
+}
+
 // The whole of `text` as a number; NaN when it is empty or has more after the number.
 double real_of(const std::string& text) {
   char* end = nullptr;
@@ -387,29 +399,19 @@ int run(int argc, char** argv) {
       models.back().name = value("a name");
     } else if (a == "--risk") {
       if (models.empty() || i + 1 >= argc) throw std::runtime_error("--risk A[,B...] follows the --weights FILE it applies to");
-      const std::string list = value("risk levels");
-      std::size_t at = 0;
-      while (at <= list.size()) {
-        const std::size_t comma = std::min(list.find(',', at), list.size());
-        const std::string one = list.substr(at, comma - at);
+      for (const std::string& one : comma_list(value("risk levels"))) {
         const double r = real_of(one);
         if (!(r >= 0.001 && r <= 0.999))
           throw std::runtime_error("--risk '" + one + "' is not a probability in [0.001, 0.999]");
         models.back().risks.push_back(static_cast<float>(r));
-        at = comma + 1;
       }
     } else if (a == "--far") {
       if (models.empty() || i + 1 >= argc) throw std::runtime_error("--far D:B[,...] follows the --weights FILE it applies to");
-      const std::string list = value("far levels");
-      std::size_t at = 0;
-      while (at <= list.size()) {
-        const std::size_t comma = std::min(list.find(',', at), list.size());
-        const std::string one = list.substr(at, comma - at);
+      for (const std::string& one : comma_list(value("far levels"))) {
         cli::RiskLevels checked;
         std::string error;
         if (!cli::parse_far(one, "--far", checked, error)) throw std::runtime_error(error);
         models.back().fars.push_back(one);
-        at = comma + 1;
       }
     } else if (a == "--no-default-models") {
       defaults = false;
