@@ -28,14 +28,26 @@ logs=$root/../shared/data/real-scans
 # The shipped model's trade-off over the risk level a (a distributional model: one row per level).
 shipped=$root/weights/default.safetensors
 if /usr/bin/python3 -c "import json,struct,sys; f=open(sys.argv[1],'rb'); n=struct.unpack('<Q',f.read(8))[0]; sys.exit(0 if 'head' in json.loads(f.read(n)).get('__metadata__',{}) else 1)" "$shipped"; then
+  # One level everywhere; and, when the file has a default_far D:B, the same levels up to B with it.
+  far=$(/usr/bin/python3 -c "import json,struct,sys; f=open(sys.argv[1],'rb'); n=struct.unpack('<Q',f.read(8))[0]; print(json.loads(f.read(n)).get('__metadata__',{}).get('default_far',''))" "$shipped")
+  far_args=()
+  if [ -n "$far" ] && [ "$far" != off ]; then
+    levels=$(/usr/bin/python3 -c "import sys; b=float(sys.argv[1].split(':')[1]); print(','.join(a for a in '0.05,0.1,0.15,0.2,0.3,0.5,0.6,0.7,0.8'.split(',') if float(a) <= b))" "$far")
+    "$build/tools/navbench/hallucinate-navbench" --no-default-models --weights "$shipped" --name "shipped model" \
+      --risk "$levels" --far "$far" --csv "$out/tradeoff_far.csv" > "$out/tradeoff_far.md"
+    far_args=("$out/tradeoff_far.csv")
+  fi
   "$build/tools/navbench/hallucinate-navbench" --no-default-models --weights "$shipped" --name "shipped model" \
     --risk 0.05,0.1,0.2,0.3,0.5,0.6,0.7,0.8 --csv "$out/tradeoff.csv" > "$out/tradeoff.md"
-  { cat "$out/results.csv"; tail -n +2 "$out/tradeoff.csv" | grep '^"shipped model a='; } > "$out/tradeoff_all.csv"
+  { cat "$out/results.csv"
+    for f in "$out/tradeoff.csv" "${far_args[@]}"; do tail -n +2 "$f" | grep '^"shipped model a='; done; } > "$out/tradeoff_all.csv"
   for styles in seen held_out; do
     /usr/bin/python3 "$root/tools/navbench/tradeoff.py" "$out/tradeoff_all.csv" "$out/tradeoff_$styles.svg" --styles "$styles"
   done
-  { echo; echo "#### The shipped model over its risk level a (seed 2026)"; echo; awk '/^#### Summary/{f=1; next} f && /^#### /{exit} f' "$out/tradeoff.md"; } \
-    | tee -a "$out/results.md"
+  { echo; echo "#### The shipped model over its risk level a (seed 2026)"; echo; awk '/^#### Summary/{f=1; next} f && /^#### /{exit} f' "$out/tradeoff.md"
+    if [ ${#far_args[@]} -gt 0 ]; then
+      echo; echo "#### The same with its far level $far (seed 2026)"; echo; awk '/^#### Summary/{f=1; next} f && /^#### /{exit} f' "$out/tradeoff_far.md"
+    fi; } | tee -a "$out/results.md"
 fi
 # RMSLE on the paper's terms beside it: the default recipe's unseen test scenes and the held-out splits.
 sim=$build/tools/sim/hallucinate-sim

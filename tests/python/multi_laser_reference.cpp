@@ -8,7 +8,7 @@
 // angle_min,angle_increment,count,range_min,range_max,angle_max,yaw,IN (numbers as Python's repr
 // writes them, IN a file of SCANS x count float32). Options: ring=0|1, ring_start, overlap, fusion=
 // raw|conservative, sanitising=rep117|authors_training, unseen=no_return|too_close, invalid_beams=
-// keep_input|finite, risk, within. Writes OUT_PREFIX.L.f32 (fused, per laser L), OUT_PREFIX.grid_in.f32
+// keep_input|finite, risk, far_risk, far_from, within. Writes OUT_PREFIX.L.f32 (fused, per laser L), OUT_PREFIX.grid_in.f32
 // and .grid_out.f32 (the workspace's network_input / network_output), and for a distributional head
 // OUT_PREFIX.spread.L.f32 and .within.L.f32. Exit 2 with the Status message if configure() refuses.
 #include <cstdio>
@@ -96,6 +96,10 @@ int run(const char* weights, const std::string& prefix, int scans, const std::ve
       o.invalid_beams = value == "finite" ? scan::InvalidBeams::finite : scan::InvalidBeams::keep_input;
     } else if (key == "risk") {
       o.risk = static_cast<float>(x);
+    } else if (key == "far_risk") {
+      o.far_risk = static_cast<float>(x);
+    } else if (key == "far_from") {
+      o.far_from = static_cast<float>(x);
     } else if (key == "within") {
       o.within_distance = static_cast<float>(x);
     } else {

@@ -160,6 +160,13 @@ class AgainstTheCppFrontEnd(unittest.TestCase):
                     self.assertTrue(same_bits(spread[l], theirs["spread"][l]), f"laser {l}")
                     self.assertTrue(same_bits(within[l], theirs["within"][l]), f"laser {l}")
                     self.assertTrue(np.all((within[l] >= 0) & (within[l] <= 1)))
+        # A far level on the ring: the same bits as the front end told far_risk and far_from.
+        theirs = reference("mixture", weights, COB, ranges, ring=True, risk=0.3, far_from=2.0, far_risk=0.6)
+        fused = hallucinate.Hallucinator(model, lasers=COB, ring=True, risk=0.3, far=(2.0, 0.6)).process(ranges)
+        plain = hallucinate.Hallucinator(model, lasers=COB, ring=True, risk=0.3).process(ranges)
+        for l in range(3):
+            self.assertTrue(same_bits(fused[l], theirs["fused"][l]), f"laser {l}")
+        self.assertFalse(all(same_bits(fused[l], plain[l]) for l in range(3)))  # the far level moved beams
 
     def test_the_shipped_model_at_its_default_risk(self):
         weights = os.path.join(SOURCE_DIR, "weights", "default.safetensors")
@@ -167,8 +174,9 @@ class AgainstTheCppFrontEnd(unittest.TestCase):
             self.skipTest("no shipped weights")
         model = hallucinate.load(weights)
         ranges = scans_for(COB, 2, seed=5)
-        # The Hallucinator takes the model's default risk; the reference is told it.
-        theirs = reference("deep_mixture", weights, COB, ranges, ring=True, risk=model.default_risk)
+        # The Hallucinator takes the model's default risk levels; the reference is told them.
+        far = dict(far_from=model.default_far[0], far_risk=model.default_far[1]) if model.default_far else {}
+        theirs = reference("deep_mixture", weights, COB, ranges, ring=True, risk=model.default_risk, **far)
         fused, spread, _, _ = hallucinate.Hallucinator(model, lasers=COB).process_with_belief(ranges)
         self.assertNotEqual(model.default_risk, 0.5)
         for l in range(3):

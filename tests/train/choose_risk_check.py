@@ -5,8 +5,8 @@ Seen-style collisions + false blocks, mean over the two geometries: a = 0.2 alon
 alone 0.35, a = 0.2 with 0.5 beyond 3 m 0.3125 (the best), a = 0.2 with 0.6 beyond 3 m 0.3125 too (a
 tie, exact in binary: the lower far level wins). Held-out rows and other models' rows say 0.0 and must be ignored. The
 chosen levels land in the file's metadata (default_risk, default_far), the weights unchanged; when a
-single level wins, a default_far the file had is removed. A table without the model's rows is
-refused with one line.
+single level wins, a default_far the file had is removed. --risk A keeps only the rows at A. A table
+without the model's rows is refused with one line.
 """
 import csv
 import os
@@ -70,6 +70,17 @@ with tempfile.TemporaryDirectory() as d:
         check("a 0.2, 0.5 beyond 3 m: collisions + false blocks 0.3125" in p.stdout, f"no score line: {p.stdout!r}")
         _, original = load_file(weights)
         check(original.get("default_far") == "9:0.9", "--out rewrote the input file")
+
+    # --risk 0.3: only the rows at that level, here the one-level 0.3.
+    p = run("--csv", val, "--name", "m", "--weights", weights, "--out", out, "--risk", "0.3")
+    check(p.returncode == 0, f"choose_risk.py --risk 0.3 failed: {p.stderr!r}")
+    if p.returncode == 0:
+        _, meta = load_file(out)
+        check(meta.get("default_risk") == "0.3" and "default_far" not in meta,
+              f"--risk 0.3: default_risk {meta.get('default_risk')!r}, default_far {meta.get('default_far')!r}")
+        check(meta.get("default_risk_chosen_on", "").endswith(", at risk 0.3"), f"chosen_on {meta.get('default_risk_chosen_on')!r}")
+    p = run("--csv", val, "--name", "m", "--weights", weights, "--out", out, "--risk", "0.7")
+    check(p.returncode != 0 and p.stderr.count("\n") == 1 and "at risk 0.7" in p.stderr, f"--risk 0.7: {p.stderr!r}")
 
     # A single level wins: the file's old default_far goes.
     single = os.path.join(d, "single.csv")

@@ -6,7 +6,9 @@ benchmark run on VALIDATION scenes: `hallucinate-navbench --seed S (not the benc
 smallest collision rate plus false-block rate, averaged over both scan geometries, on the seen
 styles only (the held-out styles stay unseen until the benchmark).
 
-    /usr/bin/python3 tools/train/choose_risk.py --csv VAL.csv --name NAME --weights W [--out W2]
+    /usr/bin/python3 tools/train/choose_risk.py --csv VAL.csv --name NAME --weights W [--out W2] [--risk A]
+
+--risk A: choose among the rows at the risk level A only (a far level beside a level already chosen).
 """
 import argparse
 import csv
@@ -25,6 +27,7 @@ def main():
     p.add_argument("--name", required=True, help="the navbench row name before ' a=...'")
     p.add_argument("--weights", required=True)
     p.add_argument("--out", help="default: rewrite --weights in place")
+    p.add_argument("--risk", type=float, help="only the rows at this risk level (with their far levels)")
     a = p.parse_args()
     score = defaultdict(list)
     for r in csv.DictReader(open(a.csv)):
@@ -33,10 +36,13 @@ def main():
                      "give one hallucinate-navbench --csv table")
         if r["styles"] != "seen" or re.sub(r" a=.*$", "", r["row"]) != a.name or not r["risk"]:
             continue
+        if a.risk is not None and abs(float(r["risk"]) - a.risk) > 1e-6:
+            continue
         far = (float(r["far_from"]), float(r["far_risk"])) if r.get("far_risk") else None
         score[(float(r["risk"]), far)].append(float(r["collision_rate"]) + float(r["false_block_rate"] or 0))
     if not score:
-        sys.exit(f"choose_risk.py: no seen-style rows named '{a.name} a=...' in {a.csv}")
+        sys.exit(f"choose_risk.py: no seen-style rows named '{a.name} a=...'"
+                 + (f" at risk {a.risk:g}" if a.risk is not None else "") + f" in {a.csv}")
 
     def name(key):
         risk, far = key
@@ -57,7 +63,8 @@ def main():
         meta["default_far"] = f"{best[1][0]:g}:{best[1][1]:g}"
     else:
         meta.pop("default_far", None)
-    meta["default_risk_chosen_on"] = f"{os.path.basename(a.csv)}: seen styles, min collisions + false blocks"
+    meta["default_risk_chosen_on"] = (f"{os.path.basename(a.csv)}: seen styles, min collisions + false blocks"
+                                      + (f", at risk {a.risk:g}" if a.risk is not None else ""))
     meta.pop("risk_levels_from", None)  # hallucinate-train --init's mark: these levels are no longer only the base's
     save_file(tensors, a.out or a.weights, metadata=meta)
     print(f"default_risk {best[0]:g}" + (f", default_far {meta['default_far']}" if best[1] else "") +

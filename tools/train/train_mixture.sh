@@ -7,7 +7,8 @@
 # (docs/dataset.md), drawn with another seed than the benchmark's (tools/train/navbench_windows.py);
 # then fits its risk calibration on the validation split (tools/train/fit_risk_calibration.py), chooses
 # its default risk level on validation scenes of the benchmark (seed 11, seen styles;
-# tools/train/choose_risk.py) and evaluates it. One thread; a rerun with the same build gives the same file.
+# tools/train/choose_risk.py), then a farther level beyond a distance beside it (default_far, the
+# same scenes at full count), and evaluates it. One thread; a rerun with the same build gives the same file.
 #   usage: tools/train/train_mixture.sh BUILD WORK      (BUILD: a build with the tools; WORK: scratch)
 #   TRAIN_STYLES (default "seen varied", the shipped model's): the styles of the benchmark-like scenes,
 #   one set of scenes per word (seen: the model shipped before this one; varied: docs/dataset.md).
@@ -52,6 +53,15 @@ $py "$root/tools/train/fit_risk_calibration.py" --csv "$work/tables_passages_val
   --csv "$work/validation.csv" > "$work/validation.md"
 $py "$root/tools/train/choose_risk.py" --csv "$work/validation.csv" --name model --weights "$work/default.safetensors" \
   | tee "$work/choose_risk.txt"
+# Beside that level, a farther one beyond a distance (default_far, or none), on all of seed 11's
+# validation scenes (940, the benchmark's counts): only the far levels at or above the chosen one.
+risk=$($py -c "import sys; sys.path.insert(0, sys.argv[2]); from hallucinate_ref import load_file; print(load_file(sys.argv[1])[1]['default_risk'])" \
+  "$work/default.safetensors" "$root/python")
+fars=$($py -c "import sys; a=float(sys.argv[1]); print(','.join(['off'] + [f'{d}:{b}' for d in (1.5, 2, 2.5, 3, 4) for b in (0.4, 0.5, 0.6) if b >= a]))" "$risk")
+"$build/tools/navbench/hallucinate-navbench" --no-default-models --seed 11 --weights "$work/default.safetensors" \
+  --name model --risk "$risk" --far "$fars" --csv "$work/validation_far.csv" > "$work/validation_far.md"
+$py "$root/tools/train/choose_risk.py" --csv "$work/validation_far.csv" --name model --weights "$work/default.safetensors" \
+  --risk "$risk" | tee -a "$work/choose_risk.txt"
 held=$work/held_out
 "$build/tools/sim/hallucinate-sim" generate --recipe "$root/tools/sim/recipes/held_out.recipe" --out "$held" --quiet
 "$build/tools/train/hallucinate-eval" --weights "$work/default.safetensors" --data "$data" --split test \
