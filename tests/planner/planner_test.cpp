@@ -53,7 +53,7 @@ TEST_CASE("a perfect hallucination (the ground truth): the planner stops clear o
   CHECK(truth.path.points.size() > 10);  // it still drives toward the goal
 }
 
-// The shipped model at its default risk level (the weights file's default_risk): the raw scan's path
+// The shipped model at its default risk levels (the weights file's default_risk, default_far): the raw scan's path
 // crosses the table, the hallucinated one does not (it stops short: the doorway is blocked). The point
 // model that shipped before could not see this table (docs/tables.md); this case was should_fail then.
 TEST_CASE("the shipped model: the hallucinated path does not cross the table") {

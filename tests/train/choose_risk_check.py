@@ -78,7 +78,20 @@ with tempfile.TemporaryDirectory() as d:
         _, meta = load_file(out)
         check(meta.get("default_risk") == "0.3" and "default_far" not in meta,
               f"--risk 0.3: default_risk {meta.get('default_risk')!r}, default_far {meta.get('default_far')!r}")
-        check(meta.get("default_risk_chosen_on", "").endswith(", at risk 0.3"), f"chosen_on {meta.get('default_risk_chosen_on')!r}")
+        check(meta.get("default_risk_chosen_on", "").endswith("given as --risk 0.3"),
+              f"--risk 0.3 on a file at 0.5: default_risk_chosen_on {meta.get('default_risk_chosen_on')!r}")
+        check(meta.get("default_far_chosen_on", "").endswith(", beside risk 0.3"),
+              f"default_far_chosen_on {meta.get('default_far_chosen_on')!r}")
+    # --risk at the file's own level: where that level was chosen stays as it was.
+    at_02 = os.path.join(d, "at_02.safetensors")
+    save_file(tensors, at_02, metadata={"head": "laplace_mixture", "default_risk": "0.2",
+                                        "default_risk_chosen_on": "validation.csv: earlier"})
+    p = run("--csv", val, "--name", "m", "--weights", at_02, "--out", out, "--risk", "0.2")
+    check(p.returncode == 0, f"choose_risk.py --risk 0.2 failed: {p.stderr!r}")
+    if p.returncode == 0:
+        _, meta = load_file(out)
+        check(meta.get("default_risk_chosen_on") == "validation.csv: earlier" and meta.get("default_far") == "3:0.5",
+              f"--risk at the file's level: {meta.get('default_risk_chosen_on')!r}, default_far {meta.get('default_far')!r}")
     p = run("--csv", val, "--name", "m", "--weights", weights, "--out", out, "--risk", "0.7")
     check(p.returncode != 0 and p.stderr.count("\n") == 1 and "at risk 0.7" in p.stderr, f"--risk 0.7: {p.stderr!r}")
 

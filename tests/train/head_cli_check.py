@@ -219,9 +219,10 @@ def main():
         check(key in base, f"the shipped file lacks {key}: this check needs it")
     # The shipped file with a far level (whether or not it has one), so that default_far is kept too.
     shipped = out("shipped_far.safetensors")
-    base = dict({k: v for k, v in base.items() if k != "crc32"}, default_far="2.5:0.6")
+    base = dict({k: v for k, v in base.items() if k != "crc32"}, default_far="2.5:0.6", default_far_chosen_on="here")
     save_file(base_tensors, shipped, base)
-    kept_keys = ("default_risk", "default_far", "default_risk_chosen_on", "risk_calibration", "risk_calibration_fitted_on")
+    kept_keys = ("default_risk", "default_far", "default_risk_chosen_on", "default_far_chosen_on", "risk_calibration",
+                 "risk_calibration_fitted_on")
     tuned = out("tuned.safetensors")
     p = run([a.train, "--data", data, "--epochs", "1", "--init", shipped, "--out", tuned])
     check("kept" in p.stdout and "risk levels" in p.stdout, f"fine-tuning does not say it kept the risk levels: {p.stdout!r}")

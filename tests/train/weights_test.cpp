@@ -65,7 +65,7 @@ TEST_CASE("weights/default.safetensors, the shipped mixture, loads into Network<
   io::SafetensorsView view;
   REQUIRE(view.open(bytes.data(), bytes.size()).ok());
   for (const char* key : {"beams", "channels", "skip", "gamma", "head", "components", "max_range", "loss", "default_risk",
-                          "risk_calibration", "risk_calibration_fitted_on"}) {
+                          "default_far", "risk_calibration", "risk_calibration_fitted_on"}) {
     char value[1024];
     std::size_t n = 0;
     CAPTURE(key);

@@ -58,13 +58,18 @@ def main():
         print(f"{name(key)}: collisions + false blocks {mean(key):.4f} (mean over {len(score[key])} geometries)")
     best = min(score, key=order)
     tensors, meta = load_file(a.weights)
+    rule = f"{os.path.basename(a.csv)}: seen styles, min collisions + false blocks"
+    # With --risk the level was chosen before (and its provenance stays, if it is the file's level);
+    # only the far level was chosen here.
+    same_level = a.risk is not None and meta.get("default_risk") == f"{best[0]:g}"
     meta["default_risk"] = f"{best[0]:g}"
+    if not same_level:
+        meta["default_risk_chosen_on"] = rule + (f", given as --risk {a.risk:g}" if a.risk is not None else "")
     if best[1]:
         meta["default_far"] = f"{best[1][0]:g}:{best[1][1]:g}"
     else:
         meta.pop("default_far", None)
-    meta["default_risk_chosen_on"] = (f"{os.path.basename(a.csv)}: seen styles, min collisions + false blocks"
-                                      + (f", at risk {a.risk:g}" if a.risk is not None else ""))
+    meta["default_far_chosen_on"] = rule + (f", beside risk {a.risk:g}" if a.risk is not None else "")
     meta.pop("risk_levels_from", None)  # hallucinate-train --init's mark: these levels are no longer only the base's
     save_file(tensors, a.out or a.weights, metadata=meta)
     print(f"default_risk {best[0]:g}" + (f", default_far {meta['default_far']}" if best[1] else "") +

@@ -9,7 +9,7 @@
 #    (default 10) on two threads, at FINETUNE_LR (default 3e-5, a thirtieth of the from-scratch rate),
 #    every BatchNorm normalising by BASE's running statistics and keeping them (--frozen-statistics:
 #    re-estimated on one building they alone raised its near misses there); OUT is its last epoch and
-#    keeps BASE's default risk level and risk calibration. What this does to a model, measured: docs/finetune.md.
+#    keeps BASE's default risk levels (default_risk, default_far) and risk calibration. What this does to a model, measured: docs/finetune.md.
 # BUILD is a build with the tools (e.g. build/release); the labelled pairs go to OUT's folder.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)

@@ -116,9 +116,10 @@ def main():
     for x, m in pairs:
         print(f"asked {x:g} -> belief level {m:g}")
     print(f"risk_calibration ({len(pairs)} knots) -> {out}")
-    if "default_risk" in meta:
-        print(f"default_risk {meta['default_risk']} kept: an asked level now; choose it again with choose_risk.py "
-              "on a benchmark run of this file")
+    for key in ("default_risk", "default_far"):
+        if key in meta:
+            print(f"{key} {meta[key]} kept: an asked level now; choose it again with choose_risk.py "
+                  "on a benchmark run of this file")
 
 
 if __name__ == "__main__":

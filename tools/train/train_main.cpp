@@ -34,7 +34,7 @@ const char* usage =
     "validation loss of the same kind. --init from a point model starts a laplace/mixture2 model from\n"
     "it. mixture2_deep: the mixture on DeepMixtureSpec (five levels, channels 16,32,64,128,256), trained\n"
     "from scratch. With --init and no --head, the head is the\n"
-    "file's (fine-tuning), and OUT keeps the file's default_risk and risk_calibration (a starting point:\n"
+    "file's (fine-tuning), and OUT keeps the file's default_risk, default_far and risk_calibration (a starting point:\n"
     "fit them again with tools/train/fit_risk_calibration.py and choose_risk.py). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
     "expected to take as long as the last): a robot's training budget. --lr-schedule cosine: each epoch's\n"
     "rate falls from --lr towards --lr-final over --epochs (PyTorch's CosineAnnealingLR, T_max = epochs);\n"
@@ -143,8 +143,8 @@ void init_from_file(const Settings& st, train::Parameters<S>& p) {
 // that. Fine-tuning moves the belief, so they are where to start, not a fit: the file says whence
 // they came, and fit_risk_calibration.py / choose_risk.py fit them again. A --resume takes them
 // from the checkpoint, which carries this run's metadata.
-const char* const risk_level_keys[] = {"default_risk", "default_far", "default_risk_chosen_on", "risk_calibration",
-                                       "risk_calibration_fitted_on", "risk_levels_from"};
+const char* const risk_level_keys[] = {"default_risk", "default_far", "default_risk_chosen_on", "default_far_chosen_on",
+                                       "risk_calibration", "risk_calibration_fitted_on", "risk_levels_from"};
 
 void inherit_risk_levels(const Settings& st, train::Metadata& meta) {
   const std::string& from = st.resume ? st.checkpoint : st.init;
