@@ -4,10 +4,11 @@ find_package(benchmark REQUIRED)
 
 set(HALLUCINATE_BENCH_FLAGS -O3 -march=native)
 find_package(Threads REQUIRED)
-add_executable(hallucinate_bench core_bench.cpp ring_bench.cpp storage_bench.cpp)
+add_executable(hallucinate_bench core_bench.cpp ring_bench.cpp storage_bench.cpp risk_bench.cpp)
 target_link_libraries(hallucinate_bench PRIVATE hallucinate::hallucinate benchmark::benchmark Threads::Threads)
 target_compile_options(hallucinate_bench PRIVATE ${HALLUCINATE_BENCH_FLAGS})
-target_compile_definitions(hallucinate_bench PRIVATE HALLUCINATE_GOLDEN_DIR="${CMAKE_BINARY_DIR}/golden")
+target_compile_definitions(hallucinate_bench PRIVATE HALLUCINATE_GOLDEN_DIR="${CMAKE_BINARY_DIR}/golden"
+                           HALLUCINATE_SHIPPED_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/default.safetensors")
 # The same network built with the library's default flags (no -march), so that its run-time
 # dispatch is timed against the -march=native build in the same run: a shared library whose symbols
 # are hidden but its entry points (default_build.hpp), since the two builds' inline functions differ.
