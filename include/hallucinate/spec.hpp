@@ -317,5 +317,10 @@ using MixtureSpec = AuthorsSpec<Skip::add, LaplaceMixtureHead<2, std::ratio<2>>>
 using DeepMixtureSpec = Spec<126, Channels<16, 32, 64, 128, 256>, EncoderPaddings<3, 2, 2, 2, 2>,
                              DecoderPaddings<2, 2, 2, 2, 3>, OutputPaddings<1, 1, 1, 1, 1>, 5, 2, Skip::add,
                              LaplaceMixtureHead<2, std::ratio<2>>, float>;
+// DeepMixtureSpec at twice the channels of every layer (32-64-128-256-512, about four times the
+// multiply-adds): the capacity step of the uncertainty work (docs/uncertainty.md).
+using WideMixtureSpec = Spec<126, Channels<32, 64, 128, 256, 512>, EncoderPaddings<3, 2, 2, 2, 2>,
+                             DecoderPaddings<2, 2, 2, 2, 3>, OutputPaddings<1, 1, 1, 1, 1>, 5, 2, Skip::add,
+                             LaplaceMixtureHead<2, std::ratio<2>>, float>;
 
 }  // namespace hallucinate

@@ -69,6 +69,7 @@ def main():
     run(common + ["--head", "mixture2", "--init", out("point.safetensors"), "--out", out("mixture.safetensors")])
     run(common + ["--loss", "pinball", "--quantile", "0.1", "--out", out("pinball.safetensors")])
     run(common + ["--head", "mixture2", "--loss", "truncated_nll", "--out", out("truncated.safetensors")])
+    run(common + ["--head", "mixture2_wide", "--out", out("wide.safetensors")])
 
     # 1. The fine-tuned mixture states its head, its loss and where it started.
     _, meta = load_file(out("mixture.safetensors"))
@@ -88,6 +89,23 @@ def main():
         got = float(words[words.index(label) + 1]) if label in words else float("nan")
         check(abs(got - float(m.get(key, "nan"))) <= 1e-5 * max(1.0, abs(got)),
               f"{name}: hallucinate-eval {label} {got} on the validation split, the file's {key} {m.get(key)}")
+    # The wide mixture (WideMixtureSpec) is a network of its own: twice the channels of every layer,
+    # named in the metadata, read back as mixture2_wide by --init (the head kept) and by
+    # hallucinate-eval, and refused where another network is asked for.
+    wide_tensors, wmeta = load_file(out("wide.safetensors"))
+    check(wmeta.get("channels") == "32,64,128,256,512" and wmeta.get("head") == "laplace_mixture",
+          f"wide metadata channels {wmeta.get('channels')!r}, head {wmeta.get('head')!r}")
+    first = wide_tensors.get("convs.0.weight")
+    check(first is not None and tuple(first.shape) == (32, 1, 5), f"wide convs.0.weight {None if first is None else tuple(first.shape)}")
+    p = run([a.eval, "--weights", out("wide.safetensors"), "--data", data, "--split", "val"])
+    words = p.stdout.split()
+    got = float(words[words.index("nll") + 1]) if "nll" in words else float("nan")
+    check(abs(got - float(wmeta.get("val_nll", "nan"))) <= 1e-5 * max(1.0, abs(got)),
+          f"wide: hallucinate-eval nll {got} on the validation split, the file's val_nll {wmeta.get('val_nll')}")
+    run([a.train, "--data", data, "--quiet", "--epochs", "1", "--init", out("wide.safetensors"), "--out", out("wide_again.safetensors")])
+    if os.path.exists(out("wide_again.safetensors")):
+        _, again = load_file(out("wide_again.safetensors"))
+        check(again.get("channels") == wmeta.get("channels"), f"--init of the wide file made channels {again.get('channels')!r}")
     _, pmeta = load_file(out("pinball.safetensors"))
     check(pmeta.get("loss") == "pinball" and float(pmeta.get("quantile", "nan")) == 0.1, f"pinball metadata {pmeta}")
     _, point_meta = load_file(out("point.safetensors"))
@@ -194,6 +212,8 @@ def main():
         (["--head", "laplace", "--init", out("point_none.safetensors")], 1, "skip none, this run add"),
         (["--head", "mixture2", "--init", out("laplace.safetensors")], 1, "is a laplace model"),
         (["--head", "point", "--init", out("mixture.safetensors")], 1, "is a mixture2 model"),
+        (["--head", "mixture2_deep", "--init", out("wide.safetensors")], 1, "is a mixture2_wide model"),
+        (["--head", "mixture2_wide", "--init", out("laplace.safetensors")], 1, "convs.9.weight' is missing"),
         (["--head", "laplace", "--init", os.path.join(data, "train_x.npy")], 1, "train_x.npy"),
         (["--head", "mixture2", "--frozen-statistics"], 2, "--init file"),
     ]

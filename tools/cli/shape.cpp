@@ -19,6 +19,7 @@ std::string describe(const ModelShape& s) {
   if (s.head == HeadKind::laplace) head = ", laplace head";
   if (s.head == HeadKind::laplace_mixture) head = ", mixture of " + std::to_string(s.components) + " laplace";
   if (s.depth != 4) head += ", " + std::to_string(s.depth) + " levels";
+  if (s.width != 16) head += ", " + std::to_string(s.width) + " channels first";
   if (s.storage == StorageKind::fp16) head += ", fp16 weights";
   if (s.storage == StorageKind::int8) head += ", int8 weights";
   return std::to_string(s.beams) + " beams, skip " + (s.skip == Skip::add ? "add" : "none") + ", gamma " + g + head;
@@ -92,6 +93,7 @@ bool read_model_shape(const io::SafetensorsView& file, const std::string& path, 
       return false;
     }
     shape.depth = n;  // which compiled spec; the loader then checks every channel count against it
+    shape.width = n > 0 ? list[0] : 0;
   }
   if (auto w = meta("weight_storage")) {
     if (*w == "fp16") {

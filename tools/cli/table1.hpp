@@ -56,19 +56,21 @@ struct ModelShape {
   HeadKind head = HeadKind::point;
   int components = 1;  // a mixture's K
   int depth = 4;       // encoder levels: 4 (16-32-64-128, the authors'), 5 (DeepMixtureSpec)
+  int width = 16;      // the first level's channels: 16 (the authors', DeepMixtureSpec), 32 (WideMixtureSpec)
   StorageKind storage = StorageKind::scalar;
 };
 
 inline bool operator==(const ModelShape& a, const ModelShape& b) {
   return a.beams == b.beams && a.skip == b.skip && a.gamma_num == b.gamma_num && a.gamma_den == b.gamma_den &&
-         a.head == b.head && a.components == b.components && a.depth == b.depth && a.storage == b.storage;
+         a.head == b.head && a.components == b.components && a.depth == b.depth && a.width == b.width &&
+         a.storage == b.storage;
 }
 
 // The shape of a compiled spec.
 template <class S>
 constexpr ModelShape shape_of() {
   return ModelShape{S::beams, S::skip, int(S::gamma::num), int(S::gamma::den), S::head::kind, S::head::components,
-                    S::depth, storage_of<S>()};
+                    S::depth, S::out_channels(0), storage_of<S>()};
 }
 
 // The compiled specs in families, one translation unit each in the CLI (compile time and memory
@@ -96,7 +98,7 @@ using FamilySpecs = std::conditional_t<
         std::conditional_t<Family == SpecFamily::paper_add, detail::table1_family_t<128, Skip::add>,
                            std::conditional_t<Family == SpecFamily::paper_none, detail::table1_family_t<128, Skip::none>,
                                               std::conditional_t<Family == SpecFamily::heads,
-                                                                 std::tuple<LaplaceSpec, MixtureSpec, DeepMixtureSpec>,
+                                                                 std::tuple<LaplaceSpec, MixtureSpec, DeepMixtureSpec, WideMixtureSpec>,
                                                                  std::tuple<DefaultSpec::with_weight_storage<Fp16>,
                                                                             DefaultSpec::with_weight_storage<Int8>,
                                                                             DeepMixtureSpec::with_weight_storage<Fp16>,

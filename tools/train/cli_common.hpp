@@ -117,19 +117,22 @@ void with_spec(int beams, const std::string& skip, const std::string& gamma, F&&
 // The heads the programs train and evaluate: the point head in every Table I configuration, and
 // the distributional heads (head.hpp) on the authors' N = 126 shape with skip add and gamma 2
 // (LaplaceSpec, MixtureSpec).
-// mixture2_deep: the mixture head on DeepMixtureSpec (five levels, 16-32-64-128-256 channels).
-inline constexpr const char* head_options_text = "point, laplace, mixture2 or mixture2_deep";
+// mixture2_deep: the mixture head on DeepMixtureSpec (five levels, 16-32-64-128-256 channels);
+// mixture2_wide: on WideMixtureSpec (the same levels at 32-64-128-256-512).
+inline constexpr const char* head_options_text = "point, laplace, mixture2, mixture2_deep or mixture2_wide";
 inline bool is_head_option(const std::string& h) {
-  return h == "point" || h == "laplace" || h == "mixture2" || h == "mixture2_deep";
+  return h == "point" || h == "laplace" || h == "mixture2" || h == "mixture2_deep" || h == "mixture2_wide";
 }
 inline constexpr const char* deep_channels_text = "16,32,64,128,256";
+inline constexpr const char* wide_channels_text = "32,64,128,256,512";
 
 // A weights file's "head" / "components" metadata as a --head value (point when absent).
 inline std::string head_option_of(const std::string& head, const std::string& components,
                                   const std::string& channels = "") {
   if (head.empty() || head == "point") return "point";
   if (head == "laplace") return "laplace";
-  if (head == "laplace_mixture" && components == "2") return channels == deep_channels_text ? "mixture2_deep" : "mixture2";
+  if (head == "laplace_mixture" && components == "2")
+    return channels == deep_channels_text ? "mixture2_deep" : channels == wide_channels_text ? "mixture2_wide" : "mixture2";
   throw Failure("head '" + head + "'" + (components.empty() ? "" : " with " + components + " components") +
                 " is not one this program is built for (" + head_options_text + ")");
 }
@@ -162,6 +165,7 @@ void with_head_spec(int beams, const std::string& skip, const std::string& gamma
     throw Failure("the data has " + std::to_string(beams) + " beams; the " + head + " head is built for the authors' 126", 1);
   const ModelShape shape = head == "laplace"         ? shape_of<LaplaceSpec>()
                            : head == "mixture2_deep" ? shape_of<DeepMixtureSpec>()
+                           : head == "mixture2_wide" ? shape_of<WideMixtureSpec>()
                                                      : shape_of<MixtureSpec>();
   if (!with_built_spec(shape, f)) throw Failure("no compiled network for the " + head + " head", 1);
 }

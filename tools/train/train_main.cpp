@@ -19,7 +19,7 @@ const char* usage =
     "         [--epochs 2000] [--batch 32] [--lr 0.001] [--skip add|none] [--gamma 2|1/2|1|4]\n"
     "         [--noise 0.02 (metres, 0 = none)] [--no-flip] [--seed 0] [--threads 2] [--patience 0]\n"
     "         [--checkpoint FILE (default OUT.ckpt)] [--resume] [--init WEIGHTS] [--max-range 30] [--quiet]\n"
-    "         [--head point|laplace|mixture2|mixture2_deep] [--loss rmsle|nll|truncated_nll|pinball]\n"
+    "         [--head point|laplace|mixture2|mixture2_deep|mixture2_wide] [--loss rmsle|nll|truncated_nll|pinball]\n"
     "         [--quantile Q] [--train-mask F] [--val-mask F] [--time-limit MINUTES]\n"
     "         [--lr-schedule constant|cosine] [--lr-final 0] [--lr-hold 0] [--frozen-statistics]\n"
     "--data DIR reads DIR/train_{x,y}.npy and, if present, DIR/val_{x,y}.npy (x: laser in metres, NaN/inf\n"
@@ -33,7 +33,7 @@ const char* usage =
     "(its output: a range the truth is nearer than with probability Q). Then the best epoch is the best\n"
     "validation loss of the same kind. --init from a point model starts a laplace/mixture2 model from\n"
     "it. mixture2_deep: the mixture on DeepMixtureSpec (five levels, channels 16,32,64,128,256), trained\n"
-    "from scratch. With --init and no --head, the head is the\n"
+    "from scratch; mixture2_wide: the same at twice the channels (32,...,512). With --init and no --head, the head is the\n"
     "file's (fine-tuning), and OUT keeps the file's default_risk, default_far and risk_calibration (a starting point:\n"
     "fit them again with tools/train/fit_risk_calibration.py and choose_risk.py). --time-limit M: stop before an epoch that would end after M minutes (each is\n"
     "expected to take as long as the last): a robot's training budget. --lr-schedule cosine: each epoch's\n"
@@ -75,7 +75,7 @@ std::string meta_or(const io::SafetensorsView& f, const char* key, const std::st
   return f.metadata(key, buf, sizeof buf, n) ? std::string(buf, n) : fallback;
 }
 
-// The head a weights file states, in --head's words (point, laplace, mixture2, mixture2_deep).
+// The head a weights file states, in --head's words (point, laplace, mixture2, mixture2_deep, mixture2_wide).
 std::string head_of(const io::SafetensorsView& f) {
   return cli::head_option_of(meta_or(f, "head", ""), meta_or(f, "components", ""), meta_or(f, "channels", ""));
 }

@@ -15,6 +15,8 @@
 #   EXTRA_SPLITS="train_varied ...": more training splits of tables_passages.recipe.
 #   LOSS (default nll, the shipped model's): nll or truncated_nll (hallucinate-train --loss).
 #   SEED (default 3, the shipped model's): the trainer's seed.
+#   HEAD (default mixture2_deep, the shipped model's): the network, hallucinate-train --head (e.g.
+#   mixture2_wide: twice the channels). THREADS (default 1): the trainer's threads.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "$1" && pwd)
@@ -41,7 +43,7 @@ for axis in ("x", "y"):
     np.save(f"{d}/train_all_{axis}.npy", np.concatenate(parts).astype(np.float32))
 EOF
 "$build/tools/train/hallucinate-train" --train-x "$data/train_all_x.npy" --train-y "$data/train_all_y.npy" \
-  --val-x "$data/val_x.npy" --val-y "$data/val_y.npy" --head mixture2_deep --loss "${LOSS:-nll}" --noise 0.02 --threads 1 \
+  --val-x "$data/val_x.npy" --val-y "$data/val_y.npy" --head "${HEAD:-mixture2_deep}" --loss "${LOSS:-nll}" --noise 0.02 --threads "${THREADS:-1}" \
   --lr 0.001 --lr-schedule cosine --lr-final 0.00001 --seed "${SEED:-3}" --epochs 20 --out "$work/model.safetensors" | tee "$work/train.log"
 # The risk calibration first, so that the levels the benchmark tries, and the one chosen, are asked levels.
 "$build/tools/train/hallucinate-eval" --weights "$work/model.safetensors" --data "$data" --split val \
