@@ -29,6 +29,7 @@
 #include <type_traits>
 
 #include "gamma.hpp"
+#include "select.hpp"
 
 namespace hallucinate {
 
@@ -95,22 +96,7 @@ inline constexpr double min_scale = 1.0 / 4096.0;
 // the instruction count would depend on the beam. Every exp here has a non-positive argument, held
 // above exp_floor (whose exp is still a normal number); log1p of [0, 1] is a fixed series.
 namespace detail {
-// c ? a : b without a branch: a compiler may turn a ternary on scalars into a jump (it did, around
-// the clamps, the cdf's two sides and the bisection), which makes the instruction count depend on
-// the data. The bits of a or b, unchanged.
-template <class T>
-inline T select(bool c, T a, T b) noexcept {
-  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-  static_assert(sizeof(T) == sizeof(U), "hallucinate: select needs float or double");
-  U ua, ub;
-  std::memcpy(&ua, &a, sizeof a);
-  std::memcpy(&ub, &b, sizeof b);
-  const U mask = U(0) - static_cast<U>(c);
-  const U r = (ua & mask) | (ub & ~mask);
-  T out;
-  std::memcpy(&out, &r, sizeof out);
-  return out;
-}
+// select (select.hpp): c ? a : b without a branch.
 template <class T>
 inline constexpr T exp_floor = std::is_same<T, float>::value ? T(-87) : T(-500);
 // exp(x) for x <= 0; below exp_floor (float: exp < 1.7e-38) it gives exp(exp_floor).

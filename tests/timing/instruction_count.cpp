@@ -9,8 +9,10 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include <hallucinate/hallucinate.hpp>
+#include <hallucinate/scan/scan.hpp>
 
 namespace hl = hallucinate;
 
@@ -72,6 +74,15 @@ inline void calibration_calls(const Net& net, float* values, std::size_t n) {
 HALLUCINATE_RUN_ONCE_HEAD(LaplaceNet)
 HALLUCINATE_RUN_ONCE_HEAD(MixtureNet)
 
+// The scan front end (scan::Hallucinator) on a SICK S300 (541 beams over 270 degrees: five blended
+// windows) with the mixture and both risk levels of the shipped file's kind: r_0.2, r_0.5 where
+// r_0.2 reaches 3 m, P(within 1 m) and the spread. The far level is computed for every beam and
+// selected without a branch; this counts whether process() as a whole keeps to that.
+using FrontEnd = hl::scan::Hallucinator<hl::MixtureSpec, 1024, 1>;
+__attribute__((noinline)) void run_once_front_end(const FrontEnd& h, const float* in, float* out, FrontEnd::Workspace& ws) {
+  (void)h.process(in, out, ws);
+}
+
 float value_of(const char* kind, std::size_t i, float walls) {
   float v = walls;
   if (!std::strcmp(kind, "zeros")) v = 0.0f;
@@ -107,9 +118,41 @@ int run(const char* weights, const char* kind) {
   return 0;
 }
 
+int run_front_end(const char* weights, const char* kind) {
+  using Net = hl::Network<hl::MixtureSpec>;
+  auto net = std::make_unique<Net>();
+  if (!hl::io::load_safetensors_file(weights, *net)) return 1;
+  auto h = std::make_unique<FrontEnd>(*net);
+  auto ws = std::make_unique<FrontEnd::Workspace>();
+  hl::scan::ScanGeometry s300;
+  s300.count = 541;
+  s300.angle_min = static_cast<float>(-135.0 * hl::scan::degrees);
+  s300.angle_increment = static_cast<float>(0.5 * hl::scan::degrees);
+  s300.angle_max = static_cast<float>(135.0 * hl::scan::degrees);
+  s300.range_min = 0.05f;
+  s300.range_max = 29.5f;
+  hl::scan::Options o;
+  o.risk = 0.2f;
+  o.far_risk = 0.5f;
+  o.far_from = 3.0f;
+  o.within_distance = 1.0f;
+  if (!h->configure(s300, o)) return 1;
+  // Ranges in metres: a room's walls at 0.5-12 m, or the kind's special value on every beam.
+  std::vector<float> in(541), out(541);
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    in[i] = value_of(kind, i, 6.0f + 5.5f * std::sin(0.05f * static_cast<float>(i)));
+    if (!std::strcmp(kind, "near")) in[i] = 0.6f + 0.2f * std::sin(0.3f * static_cast<float>(i));  // r_0.2 within 3 m
+    if (!std::strcmp(kind, "far")) in[i] = 25.0f + 2.0f * std::sin(0.3f * static_cast<float>(i));  // beyond it
+  }
+  run_once_front_end(*h, in.data(), out.data(), *ws);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (std::isnan(out[i]) && !std::isnan(in[i])) return 3;  // a NaN reading is kept as it came (InvalidBeams)
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc != 3 && argc != 4) {
-    std::fprintf(stderr, "usage: instruction_count WEIGHTS KIND [point|laplace|mixture|fp16|int8]\n");
+    std::fprintf(stderr, "usage: instruction_count WEIGHTS KIND [point|laplace|mixture|fp16|int8|front_end]\n");
     return 2;
   }
   const char* head = argc == 4 ? argv[3] : "point";
@@ -118,6 +161,7 @@ int main(int argc, char** argv) {
   if (!std::strcmp(head, "mixture")) return run<hl::MixtureSpec>(argv[1], argv[2]);
   if (!std::strcmp(head, "fp16")) return run<hl::DefaultSpec::with_weight_storage<hl::Fp16>>(argv[1], argv[2]);
   if (!std::strcmp(head, "int8")) return run<hl::DefaultSpec::with_weight_storage<hl::Int8>>(argv[1], argv[2]);
+  if (!std::strcmp(head, "front_end")) return run_front_end(argv[1], argv[2]);
   std::fprintf(stderr, "instruction_count: unknown head '%s'\n", head);
   return 2;
 }

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Counts the instructions infer executes (callgrind, inside run_once only) for several kinds of input
 # and fails unless every count is identical: the time of infer does not depend on the data.
+# HALLUCINATE_KINDS: the input kinds (instruction_count.cpp's value_of; front_end adds near and far).
 set -euo pipefail
 binary=$1 weights=$2 work=$3 head=${4:-point}
 command -v valgrind > /dev/null || { echo "valgrind not installed: cannot check instruction counts"; exit 1; }
 mkdir -p "$work"
 first=""
-for kind in walls zeros ones nan inf denormal huge; do
+for kind in ${HALLUCINATE_KINDS:-walls zeros ones nan inf denormal huge}; do
   out="$work/callgrind.$kind"
   valgrind --tool=callgrind --toggle-collect='run_once*' --callgrind-out-file="$out" "$binary" "$weights" "$kind" "$head" \
     > "$work/$kind.log" 2>&1 || { echo "run for $kind failed:"; tail -5 "$work/$kind.log"; exit 1; }

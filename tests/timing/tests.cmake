@@ -26,3 +26,11 @@ foreach(_hl_storage fp16 int8)
             ${HALLUCINATE_GOLDEN_DIR}/quant_paper_config0_${_hl_storage}.safetensors
             ${CMAKE_CURRENT_BINARY_DIR}/callgrind-${_hl_storage} ${_hl_storage})
 endforeach()
+# The scan front end with both risk levels (scan::Options::far_risk / far_from), the sanitiser, the
+# window blending, fusion, spread and P(within): process() on an S300 through the calibrated mixture,
+# for every reading kind and for rooms whose r_0.2 lies all within 3 m (near) or all beyond (far).
+add_test(NAME front_end_far_risk_instruction_count_is_data_independent
+  COMMAND ${CMAKE_COMMAND} -E env "HALLUCINATE_KINDS=walls near far zeros ones nan inf denormal huge"
+          ${CMAKE_CURRENT_SOURCE_DIR}/timing/instruction_count.sh $<TARGET_FILE:instruction_count>
+          ${HALLUCINATE_GOLDEN_DIR}/head_mixture2_calibrated.safetensors ${CMAKE_CURRENT_BINARY_DIR}/callgrind-front-end
+          front_end)

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "../select.hpp"
 #include "sanitise.hpp"
 
 namespace hallucinate::scan {
@@ -26,17 +27,18 @@ enum class InvalidBeams : std::uint8_t {
 template <class R>
 R fuse_beam(R laser, BeamState state, Reading nan_reading, R hallucinated, R range_min, R range_max, R horizon,
             InvalidBeams invalid) noexcept {
-  // Every case is computed and one is selected, with no branch on the data, so that a loop over a
-  // scan vectorises.
+  // Every case is computed and one is selected (select.hpp), with no branch on the data: GCC made
+  // the ternaries jumps, and a scan of too-close readings took other instructions than a clean one.
+  using hallucinate::detail::select;
   const bool obstacle = hallucinated < horizon;
   const bool finite = invalid == InvalidBeams::finite;
-  const R at_least_min = hallucinated > range_min ? hallucinated : range_min;  // a costmap drops < range_min
-  const R nearer = at_least_min < laser ? at_least_min : laser;                 // never farther than the laser
+  const R at_least_min = select(hallucinated > range_min, hallucinated, range_min);  // a costmap drops < range_min
+  const R nearer = select(at_least_min < laser, at_least_min, laser);                 // never farther than the laser
   const bool near = (state == BeamState::too_close) | ((state == BeamState::invalid) & (nan_reading == Reading::too_close));
-  const R if_valid = obstacle ? nearer : laser;
-  const R if_near = finite ? range_min : laser;  // already the closest statement
-  const R if_other = obstacle ? at_least_min : (finite ? range_max : laser);
-  return state == BeamState::valid ? if_valid : (near ? if_near : if_other);
+  const R if_valid = select(obstacle, nearer, laser);
+  const R if_near = select(finite, range_min, laser);  // already the closest statement
+  const R if_other = select(obstacle, at_least_min, select(finite, range_max, laser));
+  return select(state == BeamState::valid, if_valid, select(near, if_near, if_other));
 }
 
 }  // namespace hallucinate::scan

@@ -470,7 +470,9 @@ class Hallucinator {
     const scalar from = scalar(options_.far_from);
     for (int j = 0; j < grid_.beams; ++j) {
       const scalar near = ws.grid_out_[at(j)];
-      ws.grid_out_[at(j)] = near < from ? near : ws.belief_.grid_far[at(j)];
+      // select, not a ternary: GCC made the ternary a jump, and the time depended on how many beams
+      // reach far_from (front_end_far_risk_instruction_count_is_data_independent).
+      ws.grid_out_[at(j)] = hallucinate::detail::select(near < from, near, ws.belief_.grid_far[at(j)]);
     }
   }
 

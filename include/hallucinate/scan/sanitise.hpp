@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "../select.hpp"
 #include "../status.hpp"
 #include "view.hpp"
 
@@ -119,14 +120,17 @@ SanitiseCounts sanitise_all(const R* ranges, int count, const Sanitising& s, dou
     const bool far = (!special) & (!below) & (d >= hi);          // +inf is >= any limit
     // Every beam is converted, so huge doubles are first held at T's largest value (the conversion of
     // a value beyond it is undefined); such beams end up at 1 (or as too far) either way.
-    const double held = d < -largest ? -largest : (d < largest ? d : largest);  // NaN -> largest
+    // select (select.hpp), not ternaries: GCC made some of these jumps, and a scan of too-close
+    // readings took other instructions than a clean one (front_end_..._instruction_count test).
+    using hallucinate::detail::select;
+    const double held = select(d < -largest, -largest, select(d < largest, d, largest));  // NaN -> largest
     T v = static_cast<T>(held) * inv_max_range;
-    v = v < T(0) ? T(0) : v;
-    v = v > T(1) ? T(1) : v;
-    v = far ? T(1) : v;
-    v = below ? near_value : v;
-    v = is_sentinel ? T(1) : v;
-    scaled[k] = is_nan ? nan_value : v;
+    v = select(v < T(0), T(0), v);
+    v = select(v > T(1), T(1), v);
+    v = select(far, T(1), v);
+    v = select(below, near_value, v);
+    v = select(is_sentinel, T(1), v);
+    scaled[k] = select(is_nan, nan_value, v);
     const int state = far * int(BeamState::too_far) + below * int(BeamState::too_close) +
                       is_nan * int(BeamState::invalid) + is_sentinel * int(BeamState::sentinel);
     states[k] = static_cast<BeamState>(state);
