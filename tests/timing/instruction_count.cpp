@@ -83,6 +83,12 @@ __attribute__((noinline)) void run_once_front_end(const FrontEnd& h, const float
   (void)h.process(in, out, ws);
 }
 
+bool known_kind(const char* kind, bool front_end) {
+  for (const char* k : {"walls", "zeros", "ones", "nan", "inf", "denormal", "huge"})
+    if (!std::strcmp(kind, k)) return true;
+  return front_end && (!std::strcmp(kind, "near") || !std::strcmp(kind, "far"));
+}
+
 float value_of(const char* kind, std::size_t i, float walls) {
   float v = walls;
   if (!std::strcmp(kind, "zeros")) v = 0.0f;
@@ -134,19 +140,34 @@ int run_front_end(const char* weights, const char* kind) {
   hl::scan::Options o;
   o.risk = 0.2f;
   o.far_risk = 0.5f;
-  o.far_from = 3.0f;
+  // near / far: the walls with far_from beyond every beam's r_0.2, or below every one (checked below),
+  // so that the far level takes no beam or every beam.
+  o.far_from = !std::strcmp(kind, "near") ? 1000.0f : (!std::strcmp(kind, "far") ? 0.001f : 3.0f);
   o.within_distance = 1.0f;
   if (!h->configure(s300, o)) return 1;
   // Ranges in metres: a room's walls at 0.5-12 m, or the kind's special value on every beam.
   std::vector<float> in(541), out(541);
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    in[i] = value_of(kind, i, 6.0f + 5.5f * std::sin(0.05f * static_cast<float>(i)));
-    if (!std::strcmp(kind, "near")) in[i] = 0.6f + 0.2f * std::sin(0.3f * static_cast<float>(i));  // r_0.2 within 3 m
-    if (!std::strcmp(kind, "far")) in[i] = 25.0f + 2.0f * std::sin(0.3f * static_cast<float>(i));  // beyond it
-  }
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = value_of(kind, i, 6.0f + 5.5f * std::sin(0.05f * static_cast<float>(i)));
   run_once_front_end(*h, in.data(), out.data(), *ws);
   for (std::size_t i = 0; i < out.size(); ++i)
     if (std::isnan(out[i]) && !std::isnan(in[i])) return 3;  // a NaN reading is kept as it came (InvalidBeams)
+  // near and far must be what they are named: every beam's r_0.2 within far_from, or every one at or beyond it.
+  const float* r = ws->hallucinated();
+  const bool near = !std::strcmp(kind, "near"), far = !std::strcmp(kind, "far");
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if ((near && !(r[i] < o.far_from)) || (far && !(r[i] >= o.far_from))) {
+      std::fprintf(stderr, "instruction_count: kind '%s' has beam %zu at %g m against far_from %g\n", kind, i, double(r[i]),
+                   double(o.far_from));
+      return 4;
+    }
+  // and the walls mix both: some beams take the far level, some do not.
+  int beyond = 0;
+  for (std::size_t i = 0; i < in.size(); ++i) beyond += r[i] >= o.far_from;
+  if (!std::strcmp(kind, "walls") && (beyond == 0 || beyond == int(in.size()))) {
+    std::fprintf(stderr, "instruction_count: the walls put %d of %zu beams beyond far_from; both kinds expected\n", beyond,
+                 in.size());
+    return 4;
+  }
   return 0;
 }
 
@@ -156,6 +177,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const char* head = argc == 4 ? argv[3] : "point";
+  if (!known_kind(argv[2], !std::strcmp(head, "front_end"))) {
+    std::fprintf(stderr, "instruction_count: unknown input kind '%s'\n", argv[2]);
+    return 2;
+  }
   if (!std::strcmp(head, "point")) return run<hl::DefaultSpec>(argv[1], argv[2]);
   if (!std::strcmp(head, "laplace")) return run<hl::LaplaceSpec>(argv[1], argv[2]);
   if (!std::strcmp(head, "mixture")) return run<hl::MixtureSpec>(argv[1], argv[2]);

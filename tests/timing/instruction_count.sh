@@ -6,8 +6,10 @@ set -euo pipefail
 binary=$1 weights=$2 work=$3 head=${4:-point}
 command -v valgrind > /dev/null || { echo "valgrind not installed: cannot check instruction counts"; exit 1; }
 mkdir -p "$work"
+kinds=(${HALLUCINATE_KINDS:-walls zeros ones nan inf denormal huge})
+[ ${#kinds[@]} -ge 2 ] || { echo "HALLUCINATE_KINDS must name at least two input kinds to compare"; exit 1; }
 first=""
-for kind in ${HALLUCINATE_KINDS:-walls zeros ones nan inf denormal huge}; do
+for kind in "${kinds[@]}"; do
   out="$work/callgrind.$kind"
   valgrind --tool=callgrind --toggle-collect='run_once*' --callgrind-out-file="$out" "$binary" "$weights" "$kind" "$head" \
     > "$work/$kind.log" 2>&1 || { echo "run for $kind failed:"; tail -5 "$work/$kind.log"; exit 1; }
@@ -15,6 +17,6 @@ for kind in ${HALLUCINATE_KINDS:-walls zeros ones nan inf denormal huge}; do
   echo "$head head, $kind: $count instructions"
   [ -n "$count" ] && [ "$count" -gt 100000 ] || { echo "no instructions counted for $kind"; exit 1; }
   if [ -z "$first" ]; then first=$count; elif [ "$count" != "$first" ]; then
-    echo "instruction count of infer depends on the input ($kind: $count, walls: $first)"; exit 1; fi
+    echo "instruction count of infer depends on the input ($kind: $count, ${kinds[0]}: $first)"; exit 1; fi
 done
 echo "identical instruction counts for every input kind"

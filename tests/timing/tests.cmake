@@ -28,7 +28,8 @@ foreach(_hl_storage fp16 int8)
 endforeach()
 # The scan front end with both risk levels (scan::Options::far_risk / far_from), the sanitiser, the
 # window blending, fusion, spread and P(within): process() on an S300 through the calibrated mixture,
-# for every reading kind and for rooms whose r_0.2 lies all within 3 m (near) or all beyond (far).
+# for every reading kind, with far_from at 3 m (walls: some beams beyond it, some within), beyond every
+# beam (near) and below every beam (far); the program checks each of those three premises.
 add_test(NAME front_end_far_risk_instruction_count_is_data_independent
   COMMAND ${CMAKE_COMMAND} -E env "HALLUCINATE_KINDS=walls near far zeros ones nan inf denormal huge"
           ${CMAKE_CURRENT_SOURCE_DIR}/timing/instruction_count.sh $<TARGET_FILE:instruction_count>

@@ -11,7 +11,10 @@ fitted by tools/train/fit_risk_calibration.py on the validation split does not g
 coverage back at its knots through hallucinate-eval, or --uncalibrated does not undo it, or the fit
 does not refuse a point model; a model fine-tuned from the shipped file (or resumed) does not keep
 its default_risk and risk calibration, or one started from a point model has any; --frozen-statistics
-is taken from scratch, changes the running statistics, moves no weight, or a resume ignores it."""
+is taken from scratch, changes the running statistics, moves no weight, or a resume ignores it; the
+wide mixture (mixture2_wide) does not state its channels, is not read back as itself by --init and
+hallucinate-eval, or (with --cli) does not load in hallucinate, or a five-level file of another width
+is not refused there with one line."""
 import argparse
 import csv
 import os
@@ -50,6 +53,7 @@ def main():
     ap.add_argument("--train", required=True)
     ap.add_argument("--eval", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--cli", help="the hallucinate program: loads the wide file through cli::load_model too")
     a = ap.parse_args()
     shutil.rmtree(a.work, ignore_errors=True)
     data = os.path.join(a.work, "data")
@@ -102,6 +106,21 @@ def main():
     got = float(words[words.index("nll") + 1]) if "nll" in words else float("nan")
     check(abs(got - float(wmeta.get("val_nll", "nan"))) <= 1e-5 * max(1.0, abs(got)),
           f"wide: hallucinate-eval nll {got} on the validation split, the file's val_nll {wmeta.get('val_nll')}")
+    if a.cli:
+        # The programs that load through cli::load_model (hallucinate, navbench, the Python module, ROS)
+        # find the wide network by its first level's width; a five-level file of another width is
+        # refused with one line that names it.
+        scan_file = out("one_scan.txt")
+        np.savetxt(scan_file, np.load(os.path.join(data, "val_x.npy"))[:1], fmt="%.4f")
+        p = run([a.cli, "--weights", out("wide.safetensors"), "--mode", "raw", scan_file])
+        values = p.stdout.split()
+        check(len(values) == 126 and all(0.0 <= float(v) <= 30.0 for v in values),
+              f"hallucinate with the wide file: {len(values)} values, {values[:3]}")
+        other = dict({k: v for k, v in wmeta.items() if k != "crc32"}, channels="24,48,96,192,384")
+        save_file(wide_tensors, out("wide_24.safetensors"), other)
+        p = run([a.cli, "--weights", out("wide_24.safetensors"), scan_file], expect=1)
+        check(p.stderr.count("\n") == 1 and "no compiled network" in p.stderr and "24 channels at the first level" in p.stderr,
+              f"a five-level file 24 channels wide: {p.stderr!r}")
     run([a.train, "--data", data, "--quiet", "--epochs", "1", "--init", out("wide.safetensors"), "--out", out("wide_again.safetensors")])
     if os.path.exists(out("wide_again.safetensors")):
         _, again = load_file(out("wide_again.safetensors"))

@@ -61,7 +61,7 @@ if(TARGET hallucinate-train AND TARGET hallucinate-eval)
   add_test(NAME train_head_cli_test
     COMMAND ${HALLUCINATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/train/head_cli_check.py
             --train $<TARGET_FILE:hallucinate-train> --eval $<TARGET_FILE:hallucinate-eval>
-            --work ${CMAKE_CURRENT_BINARY_DIR}/train_head_cli)
+            --work ${CMAKE_CURRENT_BINARY_DIR}/train_head_cli $<$<TARGET_EXISTS:hallucinate_cli>:--cli=$<TARGET_FILE:hallucinate_cli>>)
 endif()
 
 # tools/train/fit_risk_calibration.py on made-up calibration curves whose knots are known.

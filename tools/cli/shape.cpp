@@ -19,7 +19,7 @@ std::string describe(const ModelShape& s) {
   if (s.head == HeadKind::laplace) head = ", laplace head";
   if (s.head == HeadKind::laplace_mixture) head = ", mixture of " + std::to_string(s.components) + " laplace";
   if (s.depth != 4) head += ", " + std::to_string(s.depth) + " levels";
-  if (s.width != 16) head += ", " + std::to_string(s.width) + " channels first";
+  if (s.width != 16) head += ", " + std::to_string(s.width) + " channels at the first level";
   if (s.storage == StorageKind::fp16) head += ", fp16 weights";
   if (s.storage == StorageKind::int8) head += ", int8 weights";
   return std::to_string(s.beams) + " beams, skip " + (s.skip == Skip::add ? "add" : "none") + ", gamma " + g + head;

@@ -32,13 +32,13 @@ std::unique_ptr<Model> make_model(const ModelShape& shape, std::string& error) {
   if (shape.storage != StorageKind::scalar) {
     error = "no compiled network for " + describe(shape) +
             " (fp16 and int8 weights: the paper's configuration, 126 beams, skip add, gamma 2; and the shipped "
-            "mixture of 2 laplace with 5 levels)";
+            "mixture of 2 laplace with 5 levels, channels 16,32,64,128,256)";
     return m;
   }
   if (shape.head != HeadKind::point)
     error = "no compiled network for " + describe(shape) +
             " (distributional heads: 126 beams, skip add, gamma 2, laplace or a mixture of 2; the mixture also "
-            "with 5 levels, channels 16,32,64,128,256)";
+            "with 5 levels, channels 16,32,64,128,256 or 32,64,128,256,512)";
   else
     error = "no compiled network for " + describe(shape) + " (Table I: 126 or 128 beams, skip add|none, gamma " +
             table1_gammas_text + ")";

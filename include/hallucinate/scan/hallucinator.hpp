@@ -387,7 +387,7 @@ class Hallucinator {
       const scalar v = ws.scaled_[at(b)];
       for_each_grid_beam(sp, [&](int j) {
         scalar& g = ws.grid_in_[at(j)];
-        g = v < g ? v : g;
+        g = hallucinate::detail::select(v < g, v, g);
       });
     }
   }
@@ -491,15 +491,15 @@ class Hallucinator {
         scalar nearest = s;
         for_each_grid_beam(spans_[at(o + k)], [&](int j) {
           const scalar v = ws.grid_out_[at(j)];
-          nearest = v < nearest ? v : nearest;
+          nearest = hallucinate::detail::select(v < nearest, v, nearest);
         });
         ws.hallucinated_[at(o + k)] = nearest;
         if constexpr (distribution) {
           scalar wide = 0, likely = 0;
           for_each_grid_beam(spans_[at(o + k)], [&](int j) {
             const scalar sp = ws.belief_.grid_spread[at(j)], p = ws.belief_.grid_within[at(j)];
-            wide = sp > wide ? sp : wide;
-            likely = p > likely ? p : likely;
+            wide = hallucinate::detail::select(sp > wide, sp, wide);
+            likely = hallucinate::detail::select(p > likely, p, likely);
           });
           ws.belief_.spread[at(o + k)] = wide;
           ws.belief_.within[at(o + k)] = likely;

@@ -91,7 +91,7 @@ struct Sanitising {
   bool is_sentinel(double r) const noexcept {
     bool hit = false;
     for (int i = 0; i < sentinel_count && i < max_sentinels; ++i)
-      hit = hit || std::fabs(r - double(sentinels[static_cast<std::size_t>(i)])) <= double(sentinel_tolerance);
+      hit = hit | (std::fabs(r - double(sentinels[static_cast<std::size_t>(i)])) <= double(sentinel_tolerance));  // no short circuit
     return hit;
   }
 };
