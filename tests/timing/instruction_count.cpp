@@ -3,6 +3,7 @@
 // takes a quantile, probability_within and the spread: the head.hpp functions a caller runs. For
 // those, run_once_head also runs the head alone on last-layer values of the same kind (wider than a
 // network gives: up to +-100, infinities, NaN), since the network maps most inputs to similar ones.
+// front_end: the scan front end's process() on an S300 instead (run_front_end, below).
 // Built for x86-64-v3 (valgrind 3.19 cannot decode AVX-512).
 #include <cmath>
 #include <cstdio>
