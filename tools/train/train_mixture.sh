@@ -17,6 +17,8 @@
 #   SEED (default 3, the shipped model's): the trainer's seed.
 #   HEAD (default mixture2_deep, the shipped model's): the network, hallucinate-train --head (e.g.
 #   mixture2_wide: twice the channels). THREADS (default 1): the trainer's threads.
+#   SCENES_FROM=DIR: take the benchmark-like scenes' pairs from an earlier run's WORK (DIR/scene_pairs_STYLE)
+#   instead of drawing them again (about 4 minutes a style).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "$1" && pwd)
@@ -27,6 +29,10 @@ data=$work/dataset
 "$build/tools/sim/hallucinate-sim" generate --recipe "$root/tools/sim/recipes/tables_passages.recipe" --out "$data" --quiet
 scene_sets=()
 for styles in ${TRAIN_STYLES:-seen varied}; do
+  if [ -n "${SCENES_FROM:-}" ]; then  # another run's drawn scenes (the same build's): the same pairs
+    scene_sets+=("$SCENES_FROM/scene_pairs_$styles")
+    continue
+  fi
   "$build/tools/navbench/hallucinate-navbench" --seed 7 --per-family 1500 --scenarios "$work/scenes_$styles" --scenarios-only \
     --train-styles "$styles"
   $py "$root/tools/train/navbench_windows.py" "$work/scenes_$styles" "$work/scene_pairs_$styles"

@@ -453,4 +453,77 @@ inline void add_person(Scene& s, Pose2D p, const PersonSize& q) {
   add_box(s, p, {0, 0}, q.torso_hx, q.torso_hy, q.leg_height, q.torso_top);
 }
 
+// ---------------------------------------------------------------- clutter (training only)
+// What real floors hold besides furniture (docs/dataset.md, the `clutter` mix key): solid things
+// the laser sees whole (bins; boxes, cabinets, printers), thin stands with nothing in the truth's
+// band but their pole (floor lamps, coat stands: the base lies below eps), and plants whose leaves
+// overhang their pot. They teach that a post or a block is not always under something wider.
+enum class ClutterKind : std::uint8_t { bin, box, stand, plant };
+inline const char* to_string(ClutterKind k) {
+  switch (k) {
+    case ClutterKind::bin: return "bin";
+    case ClutterKind::box: return "box";
+    case ClutterKind::stand: return "stand";
+    case ClutterKind::plant: return "plant";
+  }
+  return "?";
+}
+struct ClutterSize {
+  ClutterKind kind = ClutterKind::bin;
+  double hx = 0.15, hy = 0.15;  // a box's half sizes; a round thing's radius is hx
+  double height = 0.5;          // the top of the bin, the box, the stand's pole, the plant's pot
+  double base_radius = 0.15, base_height = 0.03;  // a stand's foot (below eps)
+  double leaves_radius = 0.3, leaves_top = 1.0;   // a plant's leaves, from the pot's top up
+};
+inline ClutterSize random_clutter(Rng& r) {
+  ClutterSize c;
+  const double u = r.uniform(0.0, 1.0);
+  c.kind = u < 0.3 ? ClutterKind::bin : u < 0.6 ? ClutterKind::box : u < 0.8 ? ClutterKind::stand : ClutterKind::plant;
+  switch (c.kind) {
+    case ClutterKind::bin:
+      c.hx = c.hy = r.uniform(0.10, 0.22);
+      c.height = r.uniform(0.30, 0.80);
+      break;
+    case ClutterKind::box:
+      c.hx = r.uniform(0.15, 0.45);
+      c.hy = r.uniform(0.15, 0.35);
+      c.height = r.uniform(0.45, 1.30);
+      break;
+    case ClutterKind::stand:
+      c.hx = c.hy = r.uniform(0.01, 0.03);
+      c.height = r.uniform(1.6, 1.9);
+      c.base_radius = r.uniform(0.12, 0.22);
+      c.base_height = r.uniform(0.02, 0.04);
+      break;
+    case ClutterKind::plant:
+      c.hx = c.hy = r.uniform(0.12, 0.25);
+      c.height = r.uniform(0.25, 0.50);
+      c.leaves_radius = c.hx + r.uniform(0.05, 0.30);
+      c.leaves_top = r.uniform(0.7, 1.6);
+      break;
+  }
+  return c;
+}
+inline double clutter_half_x(const ClutterSize& c) {
+  return c.kind == ClutterKind::stand ? c.base_radius : c.kind == ClutterKind::plant ? c.leaves_radius : c.hx;
+}
+inline double clutter_half_y(const ClutterSize& c) { return c.kind == ClutterKind::box ? c.hy : clutter_half_x(c); }
+inline Obb clutter_obb(Pose2D p, const ClutterSize& c) { return {{p.x, p.y}, p.yaw, clutter_half_x(c), clutter_half_y(c)}; }
+
+inline void add_clutter(Scene& s, Pose2D p, const ClutterSize& c) {
+  s.begin_object(Family::clutter, to_string(c.kind), p);
+  switch (c.kind) {
+    case ClutterKind::bin: add_post(s, p, {0, 0}, c.hx, 0, c.height); break;
+    case ClutterKind::box: add_box(s, p, {0, 0}, c.hx, c.hy, 0, c.height); break;
+    case ClutterKind::stand:
+      add_post(s, p, {0, 0}, c.base_radius, 0, c.base_height);
+      add_post(s, p, {0, 0}, c.hx, 0, c.height);
+      break;
+    case ClutterKind::plant:
+      add_post(s, p, {0, 0}, c.hx, 0, c.height);
+      add_post(s, p, {0, 0}, c.leaves_radius, c.height, c.leaves_top);
+      break;
+  }
+}
+
 }  // namespace hallucinate::sim

@@ -266,6 +266,16 @@ inline void populate(Scene& s, const Layout& lay, Rng& r, const MixSpec& m) {
       return Obb{{p.x, p.y}, 0, rad, rad};
     });
   }
+  // Clutter last, so a mix without it draws what it drew before (clutter = 0..0: no number drawn).
+  for (int k = m.clutter.hi > 0 ? draw(r, m.clutter) : 0; k > 0; --k) {
+    const ClutterSize c = random_clutter(r);
+    auto make = [&](Pose2D p, bool build) {
+      if (build) add_clutter(s, p, c);
+      return clutter_obb(p, c);
+    };
+    if (r.chance(0.5)) place.against_wall(clutter_half_y(c), clutter_half_x(c), make, 0.1);
+    else place.free_standing(0.4, make);
+  }
 }
 
 // One randomised scene (the stand-in for one floor of a building) drawn from a mix.

@@ -47,6 +47,8 @@ struct MixSpec {
   // bases; none of the held-out styles): each table and chair is drawn from it with this probability.
   // At 0 no random number is drawn (older recipes give the same bytes).
   double varied_furniture_probability = 0.0;
+  // Bins, boxes, stands and plants (families.hpp, training only); at 0..0 no random number is drawn.
+  IntRange clutter{0, 0};
   IntRange desks{0, 2};
   IntRange chairs_free{0, 2};
   IntRange chairs_at_tables{0, 4};
@@ -113,6 +115,7 @@ inline void read_mix(SectionReader& r, MixSpec& m) {
   r.real("trestle_table_probability", m.trestle_table_probability, 0, 1);
   r.real("cantilever_chair_probability", m.cantilever_chair_probability, 0, 1);
   r.real("varied_furniture_probability", m.varied_furniture_probability, 0, 1);
+  r.count("clutter", m.clutter, 0, 30);
   r.count("desks", m.desks, 0, 10);
   r.count("chairs_free", m.chairs_free, 0, 20);
   r.count("chairs_at_tables", m.chairs_at_tables, 0, 20);

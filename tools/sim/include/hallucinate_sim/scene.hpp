@@ -20,7 +20,7 @@ inline bool laser_visible(Material m) { return m == Material::solid; }
 inline bool camera_visible(Material m) { return m == Material::solid; }
 
 enum class Family : std::uint8_t {
-  wall, glass_wall, window, door, pillar, table, desk, chair, shelf, sofa, person
+  wall, glass_wall, window, door, pillar, table, desk, chair, shelf, sofa, person, clutter
 };
 inline const char* to_string(Family f) {
   switch (f) {
@@ -35,6 +35,7 @@ inline const char* to_string(Family f) {
     case Family::shelf: return "shelf";
     case Family::sofa: return "sofa";
     case Family::person: return "person";
+    case Family::clutter: return "clutter";
   }
   return "?";
 }
