@@ -11,6 +11,7 @@
 #include <map>
 
 #include "evaluate.hpp"
+#include "paired.hpp"
 #include "real_logs.hpp"
 
 using namespace hallucinate;
@@ -278,4 +279,29 @@ TEST_CASE("real logs: pull-ins by band and margin, and scans with a contact phan
   CHECK(t.pulled[2][0] == 1);      // 5 -> 4.7
   CHECK(t.pulled[2][1] == 0);
   std::filesystem::remove_all(dir);
+}
+
+// Two rows on the same five scenarios (hand counts): a collides in 0, 1, 4; b in 1, 3, 4. They differ
+// in scenario 0 (a only) and 3 (b only): the same rate, and per-scenario differences 1, 0, 0, -1, 0,
+// whose sample variance is 2/4 = 0.5, so the standard error is sqrt(0.5 / 5).
+TEST_CASE("paired differences: the same scenarios, the rate's difference and its standard error") {
+  const PairedDifference d = paired_difference({1, 1, 0, 0, 1}, {0, 1, 0, 1, 1});
+  CHECK(d.count == 5);
+  CHECK(d.only_a == 1);
+  CHECK(d.only_b == 1);
+  CHECK(d.difference == 0);
+  CHECK(d.standard_error == doctest::Approx(std::sqrt(0.5 / 5)));
+  // Rows that agree everywhere differ by nothing, surely; one that always collides where the other
+  // never does differs by the whole rate, and every scenario says so.
+  const PairedDifference same = paired_difference({1, 0, 1, 0}, {1, 0, 1, 0});
+  CHECK(same.difference == 0);
+  CHECK(same.standard_error == 0);
+  const PairedDifference all = paired_difference({1, 1, 1}, {0, 0, 0});
+  CHECK(all.difference == 1);
+  CHECK(all.standard_error == 0);
+  // a collides in 3 of 4 more: +0.75; differences 1, 1, 1, 0 -> sample variance 0.25, error sqrt(0.25 / 4).
+  const PairedDifference more = paired_difference({1, 1, 1, 0}, {0, 0, 0, 0});
+  CHECK(more.difference == doctest::Approx(0.75));
+  CHECK(more.standard_error == doctest::Approx(std::sqrt(0.25 / 4)));
+  CHECK(paired_difference({}, {}).count == 0);
 }

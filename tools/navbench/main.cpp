@@ -20,6 +20,7 @@
 #include <hallucinate/train/dataset.hpp>
 
 #include "evaluate.hpp"
+#include "paired.hpp"
 #include "real_logs.hpp"
 #include "weights.hpp"
 
@@ -119,9 +120,55 @@ std::string summary(const std::vector<Row>& rows, const std::vector<Case>& cases
   return o.str();
 }
 
+// Every model row against the first, scenario by scenario (paired.hpp): the difference of its
+// collision and false-block rates in points, and one standard error of it. Nothing when there are
+// fewer than two model rows.
+std::string paired(const std::vector<Row>& rows, const std::vector<Case>& cases, const Results& results) {
+  std::size_t ref = rows.size();
+  for (std::size_t r = 0; r < rows.size() && ref == rows.size(); ++r)
+    if (rows[r].kind == Row::Kind::model) ref = r;
+  std::ostringstream o;
+  bool any = false;
+  auto points = [](const PairedDifference& d) {
+    if (d.count == 0) return std::string("-");
+    char b[48];
+    std::snprintf(b, sizeof b, "%+.1f ± %.1f", 100.0 * d.difference, 100.0 * d.standard_error);
+    return std::string(b);
+  };
+  for (std::size_t g = 0; g < geometries; ++g)
+    for (std::size_t r = ref + 1; r < rows.size(); ++r) {
+      if (rows[r].kind != Row::Kind::model) continue;
+      if (!any) {
+        o << "#### Against " << rows[ref].name
+          << ", scenario by scenario: the difference in points ± one standard error (the same scenarios)\n\n"
+          << "| row | scan | collisions, blocked: seen / held-out | false blocks: seen / held-out |\n"
+          << "| --- | --- | ---: | ---: |\n";
+        any = true;
+      }
+      PairedDifference d[2][2];  // [collisions, false blocks][seen, held out]
+      for (int held = 0; held < 2; ++held) {
+        std::vector<int> ca, cb, fa, fb;
+        for (std::size_t k = 0; k < cases.size(); ++k) {
+          if (cases[k].held_out != (held == 1)) continue;
+          const Tally& a = results[r][g][k];
+          const Tally& b = results[ref][g][k];
+          if (b.blocked) ca.push_back(a.blocked_collisions), cb.push_back(b.blocked_collisions);
+          if (b.reachable) fa.push_back(a.false_blocks), fb.push_back(b.false_blocks);
+        }
+        d[0][held] = paired_difference(ca, cb);
+        d[1][held] = paired_difference(fa, fb);
+      }
+      o << "| " << rows[r].name << " | " << geometry_beams[g] << " beams | " << points(d[0][0]) << " / " << points(d[0][1])
+        << " | " << points(d[1][0]) << " / " << points(d[1][1]) << " |\n";
+    }
+  if (any) o << "\n";
+  return o.str();
+}
+
 std::string tables(const std::vector<Row>& rows, const std::vector<Case>& cases, const Results& results) {
   std::ostringstream o;
   o << summary(rows, cases, results);
+  o << paired(rows, cases, results);
   for (std::size_t g = 0; g < geometries; ++g) {
     for (bool held_out : {false, true}) {
       const Tally all = sum(results[0][g], cases, held_out, nullptr);
