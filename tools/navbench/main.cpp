@@ -47,6 +47,8 @@ const char* usage =
     "--real-logs DIR: every model on the CARMEN logs in DIR (aces, csail, freiburg-101, orebro .log.gz):\n"
     "how many of the laser's beams the output pulls in, by range (no ground truth there).\n"
     "--csv FILE: the summary figures, one line per row, scan geometry and style (for tradeoff.py).\n"
+    "Every model row after the first is also set against it scenario by scenario: the difference of its\n"
+    "collision and false-block rates in points, +- one standard error (docs/navigation.md).\n"
     "--scenarios-only: write --scenarios DIR and stop (training data for tools/train/train_mixture.sh);\n"
     "with --train-styles varied the not-held-out scenarios use the varied tables and chairs (families.hpp)\n"
     "instead of the seen styles (training scenes only: the benchmark itself never draws them).\n"
