@@ -305,3 +305,38 @@ TEST_CASE("paired differences: the same scenarios, the rate's difference and its
   CHECK(more.standard_error == doctest::Approx(std::sqrt(0.25 / 4)));
   CHECK(paired_difference({}, {}).count == 0);
 }
+
+// paired_rates gathers a row and the first row case by case: hand tallies of six cases, the last not
+// counted (another style set). Collisions over the blocked cases 0, 1, 4: the row 1, 1, 0 and the
+// first 0, 1, 0, so +1/3 with one case the row alone had; false blocks over the reachable cases 2, 3:
+// the row 1, 0 and the first 0, 1, so 0 with one each way. The row minus the first, as the rates are.
+TEST_CASE("paired rates: the row minus the first, over the counted blocked and reachable cases") {
+  auto blocked = [](int collided) {
+    Tally t;
+    t.scenarios = t.blocked = 1;
+    t.blocked_collisions = collided;
+    return t;
+  };
+  auto free_goal = [](int refused) {
+    Tally t;
+    t.scenarios = t.free = t.reachable = 1;
+    t.false_blocks = refused;
+    return t;
+  };
+  const std::vector<Tally> row{blocked(1), blocked(1), free_goal(1), free_goal(0), blocked(0), blocked(1)};
+  const std::vector<Tally> first{blocked(0), blocked(1), free_goal(0), free_goal(1), blocked(0), blocked(0)};
+  const std::vector<bool> counted{true, true, true, true, true, false};
+  const PairedRates d = paired_rates(row, first, counted);
+  CHECK(d.collisions.count == 3);
+  CHECK(d.collisions.difference == doctest::Approx(1.0 / 3));
+  CHECK(d.collisions.only_a == 1);
+  CHECK(d.collisions.only_b == 0);
+  CHECK(d.false_blocks.count == 2);
+  CHECK(d.false_blocks.difference == 0);
+  CHECK(d.false_blocks.only_a == 1);
+  CHECK(d.false_blocks.only_b == 1);
+  // The other way round: the sign turns, the error does not.
+  const PairedRates back = paired_rates(first, row, counted);
+  CHECK(back.collisions.difference == doctest::Approx(-1.0 / 3));
+  CHECK(back.collisions.standard_error == doctest::Approx(d.collisions.standard_error));
+}

@@ -12,7 +12,7 @@ if(TARGET hallucinate-navbench)
     COMMAND hallucinate-navbench --per-family 2 --no-default-models --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors
             --name base --weights ${PROJECT_SOURCE_DIR}/weights/default.safetensors --name again)
   set_tests_properties(navbench_paired_self PROPERTIES
-    PASS_REGULAR_EXPRESSION "#### Against base, scenario by scenario[^\n]*\n\n[^\n]*\n[^\n]*\n\\| again \\| 126 beams \\| \\+0\\.0 ± 0\\.0 / \\+0\\.0 ± 0\\.0 \\| \\+0\\.0 ± 0\\.0 / \\+0\\.0 ± 0\\.0 \\|\n\\| again \\| 541 beams \\| \\+0\\.0 ± 0\\.0 / \\+0\\.0 ± 0\\.0 \\| \\+0\\.0 ± 0\\.0 / \\+0\\.0 ± 0\\.0 \\|\n")
+    PASS_REGULAR_EXPRESSION "#### Against base, scenario by scenario[^\n]*\n\n[^\n]*\n[^\n]*\n\\| again \\| 126 beams \\| \\+0\\.0 ± 0\\.0 \\(0/0\\) / \\+0\\.0 ± 0\\.0 \\(0/0\\) \\| \\+0\\.0 ± 0\\.0 \\(0/0\\) / \\+0\\.0 ± 0\\.0 \\(0/0\\) \\|\n\\| again \\| 541 beams \\| \\+0\\.0 ± 0\\.0 \\(0/0\\) / \\+0\\.0 ± 0\\.0 \\(0/0\\) \\| \\+0\\.0 ± 0\\.0 \\(0/0\\) / \\+0\\.0 ± 0\\.0 \\(0/0\\) \\|\n")
   # Bad input: one line naming it, no tables.
   add_test(NAME navbench_bad_count COMMAND hallucinate-navbench --per-family 0)
   set_tests_properties(navbench_bad_count PROPERTIES

@@ -45,6 +45,18 @@ TEST_CASE("clutter: a bin is seen whole, a stand's truth is its pole, a plant's 
     CHECK(p.x[i] == doctest::Approx(2.8).epsilon(1e-3));
     CHECK(p.y[i] == doctest::Approx(2.8).epsilon(1e-3));
   }
+  SUBCASE("box: turned a quarter, its long side faces the robot, seen whole") {
+    Scene s = with_back_wall(6);
+    ClutterSize c;
+    c.kind = ClutterKind::box;
+    c.hx = 0.4;  // along its length: across the beam once turned
+    c.hy = 0.2;  // its depth: along the beam once turned
+    c.height = 0.8;
+    add_clutter(s, {3, 0, 1.5707963267948966}, c);
+    const ScanPair p = straight_ahead(s, i);
+    CHECK(p.x[i] == doctest::Approx(2.8).epsilon(1e-3));
+    CHECK(p.y[i] == doctest::Approx(2.8).epsilon(1e-3));
+  }
   SUBCASE("stand: the base lies below eps, so laser and truth both meet the pole") {
     Scene s = with_back_wall(6);
     ClutterSize c;

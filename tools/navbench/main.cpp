@@ -123,8 +123,8 @@ std::string summary(const std::vector<Row>& rows, const std::vector<Case>& cases
 }
 
 // Every model row against the first, scenario by scenario (paired.hpp): the difference of its
-// collision and false-block rates in points, and one standard error of it. Nothing when there are
-// fewer than two model rows.
+// collision and false-block rates in points (row minus the first), one standard error of it, and how
+// many scenarios only the row and only the first had it in. Nothing with fewer than two model rows.
 std::string paired(const std::vector<Row>& rows, const std::vector<Case>& cases, const Results& results) {
   std::size_t ref = rows.size();
   for (std::size_t r = 0; r < rows.size() && ref == rows.size(); ++r)
@@ -133,8 +133,8 @@ std::string paired(const std::vector<Row>& rows, const std::vector<Case>& cases,
   bool any = false;
   auto points = [](const PairedDifference& d) {
     if (d.count == 0) return std::string("-");
-    char b[48];
-    std::snprintf(b, sizeof b, "%+.1f ± %.1f", 100.0 * d.difference, 100.0 * d.standard_error);
+    char b[64];
+    std::snprintf(b, sizeof b, "%+.1f ± %.1f (%d/%d)", 100.0 * d.difference, 100.0 * d.standard_error, d.only_a, d.only_b);
     return std::string(b);
   };
   for (std::size_t g = 0; g < geometries; ++g)
@@ -142,26 +142,20 @@ std::string paired(const std::vector<Row>& rows, const std::vector<Case>& cases,
       if (rows[r].kind != Row::Kind::model) continue;
       if (!any) {
         o << "#### Against " << rows[ref].name
-          << ", scenario by scenario: the difference in points ± one standard error (the same scenarios)\n\n"
+          << ", scenario by scenario: the row minus it in points ± one standard error (scenarios only the row / only "
+          << rows[ref].name << " had it)\n\n"
           << "| row | scan | collisions, blocked: seen / held-out | false blocks: seen / held-out |\n"
           << "| --- | --- | ---: | ---: |\n";
         any = true;
       }
-      PairedDifference d[2][2];  // [collisions, false blocks][seen, held out]
+      PairedRates d[2];  // seen, held out
       for (int held = 0; held < 2; ++held) {
-        std::vector<int> ca, cb, fa, fb;
-        for (std::size_t k = 0; k < cases.size(); ++k) {
-          if (cases[k].held_out != (held == 1)) continue;
-          const Tally& a = results[r][g][k];
-          const Tally& b = results[ref][g][k];
-          if (b.blocked) ca.push_back(a.blocked_collisions), cb.push_back(b.blocked_collisions);
-          if (b.reachable) fa.push_back(a.false_blocks), fb.push_back(b.false_blocks);
-        }
-        d[0][held] = paired_difference(ca, cb);
-        d[1][held] = paired_difference(fa, fb);
+        std::vector<bool> counted(cases.size());
+        for (std::size_t k = 0; k < cases.size(); ++k) counted[k] = cases[k].held_out == (held == 1);
+        d[held] = paired_rates(results[r][g], results[ref][g], counted);
       }
-      o << "| " << rows[r].name << " | " << geometry_beams[g] << " beams | " << points(d[0][0]) << " / " << points(d[0][1])
-        << " | " << points(d[1][0]) << " / " << points(d[1][1]) << " |\n";
+      o << "| " << rows[r].name << " | " << geometry_beams[g] << " beams | " << points(d[0].collisions) << " / "
+        << points(d[1].collisions) << " | " << points(d[0].false_blocks) << " / " << points(d[1].false_blocks) << " |\n";
     }
   if (any) o << "\n";
   return o.str();

@@ -1,13 +1,15 @@
 // Two rows on the same scenarios: how much a rate differs (collisions of the blocked scenarios, false
 // blocks of the goals the truth reaches) and how sure that difference is. Both rows meet the same
 // scenarios, so each scenario's own difficulty cancels in its difference, and the standard error of
-// the mean difference is far smaller than that of two rates drawn apart (docs/navigation.md, "How
-// precise the figures are").
+// the mean difference is smaller than that of two rates drawn apart (docs/navigation.md, "How precise
+// the figures are").
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 #include <vector>
+
+#include "evaluate.hpp"
 
 namespace hallucinate::navbench {
 
@@ -38,6 +40,23 @@ inline PairedDifference paired_difference(const std::vector<int>& a, const std::
   const double sample_variance = (mean_square - mean * mean) * double(n) / double(n - 1);
   p.standard_error = std::sqrt((sample_variance > 0 ? sample_variance : 0) / double(n));
   return p;
+}
+
+// One row against another on the same cases (per-case tallies, results[row][geometry]), over the
+// cases `counted` marks: collisions of the blocked scenarios and false blocks of the goals the truth
+// reaches, row minus other. Both are properties of the scenario, the same in either row's tally.
+struct PairedRates {
+  PairedDifference collisions, false_blocks;
+};
+inline PairedRates paired_rates(const std::vector<Tally>& row, const std::vector<Tally>& other,
+                                const std::vector<bool>& counted) {
+  std::vector<int> ca, cb, fa, fb;
+  for (std::size_t k = 0; k < row.size() && k < other.size() && k < counted.size(); ++k) {
+    if (!counted[k]) continue;
+    if (other[k].blocked) ca.push_back(row[k].blocked_collisions), cb.push_back(other[k].blocked_collisions);
+    if (other[k].reachable) fa.push_back(row[k].false_blocks), fb.push_back(other[k].false_blocks);
+  }
+  return {paired_difference(ca, cb), paired_difference(fa, fb)};
 }
 
 }  // namespace hallucinate::navbench

@@ -30,6 +30,7 @@ data=$work/dataset
 scene_sets=()
 for styles in ${TRAIN_STYLES:-seen varied}; do
   if [ -n "${SCENES_FROM:-}" ]; then  # another run's drawn scenes (the same build's): the same pairs
+    [ -f "$SCENES_FROM/scene_pairs_$styles/train_x.npy" ] || { echo "train_mixture.sh: SCENES_FROM: no $SCENES_FROM/scene_pairs_$styles/train_x.npy" >&2; exit 2; }
     scene_sets+=("$SCENES_FROM/scene_pairs_$styles")
     continue
   fi
