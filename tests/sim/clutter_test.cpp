@@ -14,74 +14,67 @@ using namespace hallucinate::sim;
 
 namespace {
 
-// The beam of a noiseless S300 scan from the origin (yaw 0) that points along +x, and its pair.
-ScanPair straight_ahead(const Scene& s, std::size_t& beam) {
+// A noiseless S300 scan from the origin with `c` 3 m ahead (turned by yaw) before a wall at 6 m: laser
+// and truth on the beam that points straight ahead.
+struct Ahead {
+  double laser, truth;
+};
+Ahead ahead_of(const ClutterSize& c, double yaw = 0) {
+  Scene s;
+  s.begin_object(Family::wall, "test", {6, 0, 0});
+  s.add(Footprint::box({6.1, 0}, 0, 0.1, 20), 0, 2.5);
+  add_clutter(s, {3, 0, yaw}, c);
   const LaserSpec l = LaserSpec::s300();
-  beam = static_cast<std::size_t>(std::lround((0.0 - l.angle_min()) / l.angle_increment));
+  const auto i = static_cast<std::size_t>(std::lround((0.0 - l.angle_min()) / l.angle_increment));
   PairSimulator sim(s, l.noiseless(), TruthSpec{});
   Rng rng(1);
-  return sim.simulate({0, 0, 0}, rng);
-}
-
-Scene with_back_wall(double x) {
-  Scene s;
-  s.begin_object(Family::wall, "test", {x, 0, 0});
-  s.add(Footprint::box({x + 0.1, 0}, 0, 0.1, 20), 0, 2.5);
-  return s;
+  const ScanPair p = sim.simulate({0, 0, 0}, rng);
+  return {p.x[i], p.y[i]};
 }
 
 }  // namespace
 
 TEST_CASE("clutter: a bin is seen whole, a stand's truth is its pole, a plant's leaves overhang its pot") {
-  std::size_t i = 0;
   SUBCASE("bin") {
-    Scene s = with_back_wall(6);
     ClutterSize c;
     c.kind = ClutterKind::bin;
     c.hx = c.hy = 0.2;
     c.height = 0.6;
-    add_clutter(s, {3, 0, 0}, c);
-    const ScanPair p = straight_ahead(s, i);
-    CHECK(p.x[i] == doctest::Approx(2.8).epsilon(1e-3));
-    CHECK(p.y[i] == doctest::Approx(2.8).epsilon(1e-3));
+    const Ahead p = ahead_of(c);
+    CHECK(p.laser == doctest::Approx(2.8).epsilon(1e-3));
+    CHECK(p.truth == doctest::Approx(2.8).epsilon(1e-3));
   }
   SUBCASE("box: turned a quarter, its long side faces the robot, seen whole") {
-    Scene s = with_back_wall(6);
     ClutterSize c;
     c.kind = ClutterKind::box;
     c.hx = 0.4;  // along its length: across the beam once turned
     c.hy = 0.2;  // its depth: along the beam once turned
     c.height = 0.8;
-    add_clutter(s, {3, 0, 1.5707963267948966}, c);
-    const ScanPair p = straight_ahead(s, i);
-    CHECK(p.x[i] == doctest::Approx(2.8).epsilon(1e-3));
-    CHECK(p.y[i] == doctest::Approx(2.8).epsilon(1e-3));
+    const Ahead p = ahead_of(c, 1.5707963267948966);
+    CHECK(p.laser == doctest::Approx(2.8).epsilon(1e-3));
+    CHECK(p.truth == doctest::Approx(2.8).epsilon(1e-3));
   }
   SUBCASE("stand: the base lies below eps, so laser and truth both meet the pole") {
-    Scene s = with_back_wall(6);
     ClutterSize c;
     c.kind = ClutterKind::stand;
     c.hx = c.hy = 0.03;
     c.height = 1.8;
     c.base_radius = 0.2;
     c.base_height = 0.03;
-    add_clutter(s, {3, 0, 0}, c);
-    const ScanPair p = straight_ahead(s, i);
-    CHECK(p.x[i] == doctest::Approx(2.97).epsilon(1e-3));
-    CHECK(p.y[i] == doctest::Approx(2.97).epsilon(1e-3));
+    const Ahead p = ahead_of(c);
+    CHECK(p.laser == doctest::Approx(2.97).epsilon(1e-3));
+    CHECK(p.truth == doctest::Approx(2.97).epsilon(1e-3));
   }
   SUBCASE("plant: the laser meets the pot, the truth the leaves") {
-    Scene s = with_back_wall(6);
     ClutterSize c;
     c.kind = ClutterKind::plant;
     c.hx = c.hy = 0.15;
     c.height = 0.4;
     c.leaves_radius = 0.4;
     c.leaves_top = 1.2;
-    add_clutter(s, {3, 0, 0}, c);
-    const ScanPair p = straight_ahead(s, i);
-    CHECK(p.x[i] == doctest::Approx(2.85).epsilon(1e-3));
-    CHECK(p.y[i] == doctest::Approx(2.6).epsilon(1e-3));
+    const Ahead p = ahead_of(c);
+    CHECK(p.laser == doctest::Approx(2.85).epsilon(1e-3));
+    CHECK(p.truth == doctest::Approx(2.6).epsilon(1e-3));
   }
 }
 
